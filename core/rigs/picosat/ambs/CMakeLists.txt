@@ -4,6 +4,7 @@
 # Added by core/rigs/picosat/CMakeLists.txt (add_subdirectory(ambs)).
 add_library(cmg_picosat_ambs STATIC
   ambs_geometry.cpp
+  com_normal_equations.cpp
   com_estimator.cpp
   adaptive_balancer.cpp
   air_bearing_pendulum.cpp

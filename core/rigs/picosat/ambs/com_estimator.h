@@ -15,6 +15,9 @@
 //   σ_min/σ_max < relativeThreshold, or the standard deviation along that direction (from the
 //   fit residual) > maxStd. Tilting the platform to a second attitude makes all three observable.
 //
+// The accumulation itself is com_normal_equations.h (allocation-free, shared with the picosat
+// rig's in-tick estimator); this class adds input checks and the user message.
+//
 // Units: J kg·m², M kg, ω rad/s, g_b m/s², r m. Thread: owning thread (allocates).
 
 #include <optional>
@@ -24,6 +27,7 @@
 #include <Eigen/Core>
 
 #include "core/rigs/picosat/ambs/air_bearing_pendulum.h"
+#include "core/rigs/picosat/ambs/com_normal_equations.h"
 
 namespace cmg::core::picosat::ambs {
 
@@ -68,10 +72,8 @@ class ComOffsetEstimator {
   Eigen::Matrix3d J_;
   double mass_;
   ComEstimatorOptions opt_;
-  Eigen::Matrix3d AtA_ = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d Atb_ = Eigen::Vector3d::Zero();
-  double btb_ = 0.0;
-  std::size_t rows_ = 0;
+  ComNormalEquations eq_;
+  ComSwingIntegrator integrator_;
   std::size_t swings_ = 0;
 };
 
