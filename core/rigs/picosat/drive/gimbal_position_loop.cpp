@@ -27,6 +27,15 @@ void GimbalPositionLoop::configure(const PositionLoopGains& g, double dt, double
   error_ = 0.0;
 }
 
+void GimbalPositionLoop::setGains(const PositionLoopGains& g) noexcept {
+  auto ok = [](double v) { return v >= 0.0 && std::isfinite(v); };
+  if (ok(g.Kc) && ok(g.Ti) && ok(g.b)) gains_ = g;
+}
+
+void GimbalPositionLoop::setLimit(double limit) noexcept {
+  if (limit > 0.0 && std::isfinite(limit)) limit_ = limit;
+}
+
 void GimbalPositionLoop::reset(std::int64_t counts) noexcept {
   const double y = static_cast<double>(counts) * countAngle_;
   // u = Kc (b y - y) + I = 0 with r = y.

@@ -12,8 +12,10 @@
 //            b = 0 is the I-P form that gives the critically damped design of simcPositionPi()
 //            (core/ident/integrating_fit.h); integration frozen while u is clipped in the
 //            direction of e (anti-windup).
-// Thread: configure()/reset() on any thread, update() on the control thread (noexcept, no
-// allocation). Units: Kc V/rad, Ti s, dt s.
+// Unit-agnostic: the picosat rig's gimbal_position mode runs it with u = the gimbal rate command
+// (rad/s, limit cmg.gimbal_rate_max), so there Kc is in (rad/s)/rad = 1/s.
+// Thread: configure()/reset() on any thread, update()/setGains()/setLimit() on the control thread
+// (noexcept, no allocation). Units: Kc V/rad, Ti s, dt s.
 
 #include <cstdint>
 
@@ -30,6 +32,10 @@ class GimbalPositionLoop {
   /// `countAngle` = gimbal-side rad per count; `limitV` = set-point full scale (V).
   /// Throws InputError for Kc < 0, Ti < 0, dt <= 0, countAngle <= 0 or limitV <= 0.
   void configure(const PositionLoopGains& gains, double dt, double countAngle, double limitV);
+  /// Live retuning (control thread): new gains and output limit, integrator kept. Values are
+  /// validated by the caller (registry ranges); a negative or non-finite value is ignored.
+  void setGains(const PositionLoopGains& gains) noexcept;
+  void setLimit(double limit) noexcept;
   /// Bumpless start: integrator set so that u = 0 with the reference at the current reading.
   void reset(std::int64_t counts) noexcept;
   /// One control period.
