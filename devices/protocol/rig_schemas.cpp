@@ -61,7 +61,8 @@ const WireSchema& gyrobikeWireSchema() {
 // Picosat bench: attitude quaternion of the bench's attitude estimator (Q30 fixed point), IMU
 // body rates, FPGA counters of the four gimbal encoders and their velocity registers, AMBS mass
 // positions (linear-motor encoders); per gimbal motor an SC1801 speed set-point (12-bit DAC
-// magnitude) and a direction line.
+// magnitude) and a direction line; per AMBS mass a position set-point of its linear-motor
+// controller (same counts as its encoder).
 const WireSchema& picosatWireSchema() {
   static const WireSchema s = [] {
     WireSchema w;
@@ -87,6 +88,9 @@ const WireSchema& picosatWireSchema() {
       w.command.push_back({"sc1801_dir" + std::to_string(i), FieldType::U8,
                            "SC1801 direction input " + std::to_string(i) + " (1 = reverse)"});
     }
+    for (int i = 1; i <= 3; ++i)
+      w.command.push_back({"ambs_cmd" + std::to_string(i), FieldType::I32,
+                           "AMBS mass " + std::to_string(i) + " position set-point, encoder counts"});
     for (int i = 0; i < 4; ++i) {
       const std::string n = std::to_string(i);
       w.sensors.push_back({"q" + n, "att_q" + n, "device.quaternion_lsb", "", ""});
@@ -107,6 +111,10 @@ const WireSchema& picosatWireSchema() {
       const std::string n = std::to_string(i);
       w.actuators.push_back({"delta_dot_cmd" + n, "sc1801_speed" + n,
                              "device.sc1801_lsb_per_rad_s", "sc1801_dir" + n, ""});
+    }
+    for (int i = 1; i <= 3; ++i) {
+      const std::string n = std::to_string(i);
+      w.actuators.push_back({"ambs_cmd" + n, "ambs_cmd" + n, "device.ambs_counts_per_m", "", ""});
     }
     return w;
   }();

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "core/rigs/picosat/ambs/ambs_geometry.h"
+
 namespace cmg::core::picosat {
 namespace {
 
@@ -55,7 +57,24 @@ PlantParams plantParamsFrom(const ParameterRegistry& r) {
   for (std::size_t i = 0; i < 4; ++i) {
     p.units[i] = static_cast<UnitState>(static_cast<int>(r.value(unitStateIndex(r, i))));
   }
+  const ambs::AmbsGeometry ambs(ambsConfigFrom(r));
+  p.ambsMass = ambs.config().movingMass;
+  for (int j = 0; j < 3; ++j) {
+    p.ambsArms.col(j) = ambs.armDirection(j);
+    p.ambsLever.col(j) = ambs.massPosition(j, 0.0).cross(ambs.armDirection(j));
+  }
+  p.ambsMaxSpeed = ambs.config().maxSpeed;
+  p.ambsMaxAccel = ambs.config().maxAccel;
+  if (auto i = r.find("ambs.servo_gain")) p.ambsGain = r.value(*i);
   return p;
+}
+
+ambs::AmbsConfig ambsConfigFrom(const ParameterRegistry& r) {
+  ambs::AmbsConfig c = ambs::ambsConfigFromRegistry(r);
+  // One total mass for the rig: the gravity torque and the centre-of-mass shift of a mass move
+  // must use the same M (plant.mass, the whole platform with the moving masses).
+  c.platformMass = r.value("plant.mass");
+  return c;
 }
 
 SteeringParams steeringParamsFrom(const ParameterRegistry& r) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/params/parameter_registry.h"
+#include "core/rigs/picosat/ambs/ambs_geometry.h"
 #include "core/rigs/picosat/attitude_controller.h"
 #include "core/rigs/picosat/picosat_plant.h"
 #include "core/rigs/picosat/steering_law.h"
@@ -17,6 +18,9 @@ namespace cmg::core::picosat {
 std::size_t unitStateIndex(const ParameterRegistry& params, std::size_t unit);
 
 PlantParams plantParamsFrom(const ParameterRegistry& params);
+/// AMBS geometry of the rig: ambs.* with the platform mass taken from plant.mass (the rig has one
+/// total mass; ambs.platform_mass_kg only serves the standalone AMBS tools). Owning thread.
+ambs::AmbsConfig ambsConfigFrom(const ParameterRegistry& params);
 SteeringParams steeringParamsFrom(const ParameterRegistry& params);
 AttitudeGains attitudeGainsFrom(const ParameterRegistry& params);
 

@@ -1,5 +1,6 @@
 #include "core/rigs/picosat/picosat_plant.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Geometry>
@@ -46,9 +47,19 @@ Eigen::Vector3d PicosatPlant::cmgMomentum(const State& x) const noexcept {
          params_.gimbalInertia * (geometry_.gimbalAxes() * rate);
 }
 
+Eigen::Vector3d PicosatPlant::massMomentum(const State& x) const noexcept {
+  const Eigen::Vector3d sdot(x[kAmbsRate], x[kAmbsRate + 1], x[kAmbsRate + 2]);
+  return params_.ambsMass * (params_.ambsLever * sdot);
+}
+
+Eigen::Vector3d PicosatPlant::comOffset(const State& x) const noexcept {
+  const Eigen::Vector3d s(x[kAmbs], x[kAmbs + 1], x[kAmbs + 2]);
+  return params_.comOffset + (params_.ambsMass / params_.mass) * (params_.ambsArms * s);
+}
+
 Eigen::Vector3d PicosatPlant::inertialMomentum(const State& x) const noexcept {
   const Eigen::Vector3d w(x[kW], x[kW + 1], x[kW + 2]);
-  return rotation(x) * (params_.inertia.asDiagonal() * w + cmgMomentum(x));
+  return rotation(x) * (params_.inertia.asDiagonal() * w + cmgMomentum(x) + massMomentum(x));
 }
 
 void PicosatPlant::derivative(const State& x, State& dxdt, double t,
@@ -86,15 +97,31 @@ void PicosatPlant::derivative(const State& x, State& dxdt, double t,
     drives[i] = servo_->drive(i, s, &dxdt[kServo + i * GimbalServo::kMaxInternalStates]);
   }
 
+  // AMBS masses: each on its linear motor's position servo (cascade with speed and acceleration
+  // limits); the acceleration does not depend on the body's, so it is known here.
+  Eigen::Vector3d sddot = Eigen::Vector3d::Zero();
+  for (int j = 0; j < 3; ++j) {
+    const double s = x[kAmbs + static_cast<std::size_t>(j)];
+    const double sd = x[kAmbsRate + static_cast<std::size_t>(j)];
+    const double vRef = std::clamp(p.ambsGain * (massTargets_[j] - s), -p.ambsMaxSpeed,
+                                   p.ambsMaxSpeed);
+    sddot[j] = std::clamp(4.0 * p.ambsGain * (vRef - sd), -p.ambsMaxAccel, p.ambsMaxAccel);
+    dxdt[kAmbs + static_cast<std::size_t>(j)] = sd;
+    dxdt[kAmbsRate + static_cast<std::size_t>(j)] = sddot[j];
+  }
+  const Eigen::Vector3d hMass = massMomentum(x);
+  const Eigen::Vector3d hMassDot = p.ambsMass * (p.ambsLever * sddot);
+
   const Eigen::Matrix3d j = p.inertia.asDiagonal();
-  const Eigen::Vector3d hTot = j * w + p.gimbalInertia * (g * rate) + hd * hr;
+  const Eigen::Vector3d hTot = j * w + p.gimbalInertia * (g * rate) + hd * hr + hMass;
   Eigen::Vector3d tauExt = -p.bearingDamping * w;
+  const Eigen::Vector3d com = comOffset(x);
   if (p.bench == BenchMode::Free) {
     const Eigen::Vector3d gBody = rotation(x).transpose() * Eigen::Vector3d(0, 0, -p.gravity);
-    tauExt += p.comOffset.cross(p.mass * gBody);
+    tauExt += com.cross(p.mass * gBody);
   }
-  // Momentum rates of the rotors that do not depend on the unknown accelerations.
-  const Eigen::Vector3d hKnown = hd * hdot + cd * hr.cwiseProduct(rate);
+  // Momentum rates of the rotors and masses that do not depend on the unknown accelerations.
+  const Eigen::Vector3d hKnown = hd * hdot + cd * hr.cwiseProduct(rate) + hMassDot;
   const Eigen::Vector3d rhsBody = tauExt - w.cross(hTot) - hKnown;
 
   // Unknowns [ω̇; δ̈]: fixed 7×7 system, no allocation.
@@ -146,9 +173,12 @@ void PicosatPlant::derivative(const State& x, State& dxdt, double t,
     // Cluster torque on the rigid platform: what is left of J ω̇ + ω × Jω after τ_ext (and, in
     // yaw mode, after the bearing's constraint torque).
     const Eigen::Vector3d hCmg = p.gimbalInertia * (g * rate) + hd * hr;
-    const Eigen::Vector3d hCmgDot = p.gimbalInertia * (g * ddd) + hKnown;
+    const Eigen::Vector3d hCmgDot = p.gimbalInertia * (g * ddd) + (hKnown - hMassDot);
     outputs->clusterTorque = -hCmgDot - w.cross(hCmg);
-    outputs->constraintTorque = j * wdot + w.cross(j * w) - tauExt - outputs->clusterTorque;
+    outputs->massTorque = -hMassDot - w.cross(hMass);
+    outputs->comOffset = com;
+    outputs->constraintTorque = j * wdot + w.cross(j * w) - tauExt - outputs->clusterTorque -
+                                outputs->massTorque;
     for (int i = 0; i < 4; ++i) {
       outputs->gimbalTorque[i] = p.gimbalInertia * (ddd[i] + g.col(i).dot(wdot)) +
                                  hr[i] * g.col(i).dot(w.cross(hd.col(i)));

@@ -4,25 +4,34 @@
 //
 // @system PicosatPlant
 //   state    q (4, scalar first, body→inertial), ω (3, rad/s, body), δ (4, rad), δ̇ (4, rad/s),
-//            rotor momenta h_r (4, N·m·s), servo internal states (4 × GimbalServo::kMaxInternalStates)
-//   input    gimbal rate commands δ̇_cmd (4, rad/s) held over a step
+//            rotor momenta h_r (4, N·m·s), servo internal states (4 × GimbalServo::kMaxInternalStates),
+//            AMBS mass displacements s (3, m, along each arm from its nominal point) and rates ṡ (3, m/s)
+//   input    gimbal rate commands δ̇_cmd (4, rad/s), AMBS mass position targets s* (3, m), held
 //   params   PlantParams (below)
 //
 // Angular momentum about the bearing centre, body frame:
-//   H = J ω + I_g Σ δ̇_i g_i + Σ h_r,i ĥ_i(δ_i)
-// (J: whole platform with gimbals and rotors as rigid bodies; I_g: gimbal + rotor inertia about
-// the gimbal axis; rotor transverse inertia changes with δ are neglected, as in Wie's model).
-// Body:    J ω̇ + I_g Σ δ̈_i g_i = τ_ext − ω × H − Σ ḣ_r,i ĥ_i − Σ h_r,i δ̇_i ĉ_i
+//   H = J ω + I_g Σ δ̇_i g_i + Σ h_r,i ĥ_i(δ_i) + m Σ ṡ_j (p0_j × d_j)
+// (the last term: the AMBS masses moving along their arms, p_j × ṗ_j = ṡ_j p0_j × d_j since the
+// arm is straight). J: whole platform with gimbals, rotors and the masses at their nominal
+// points as rigid bodies; the inertia change of a mass move (m Δ|p|²) is neglected, as in
+// ambs/ambs_geometry.h. I_g: gimbal + rotor inertia about the gimbal axis; rotor transverse
+// inertia changes with δ are neglected, as in Wie's model.
+// Body:    J ω̇ + I_g Σ δ̈_i g_i = τ_ext − ω × H − Σ ḣ_r,i ĥ_i − Σ h_r,i δ̇_i ĉ_i − m Σ s̈_j p0_j × d_j
 // Gimbal:  δ̈_i prescribed by the servo (ideal), or I_g(δ̈_i + g_i·ω̇) = T_i − h_r,i g_i·(ω × ĥ_i)
 //          (torque-driven servo, e.g. the DC motor); locked and failed units are braked:
 //          δ̈_i = −k_brake δ̇_i.
 // Rotors:  ḣ_r,i = (h_target,i − h_r,i)/τ_rotor, h_target = cmg.h (0 for a failed unit): the rotor
 //          motor reacts on the body, so a unit failing mid-run conserves total momentum.
-// τ_ext:   gravity r × (m g_B) with g_B = R(q)ᵀ(0, 0, −g) (free mode only: in yaw mode the bearing
-//          carries it), minus bearing damping c ω.
+// AMBS:    each mass on its linear motor's position servo (cascade P–P with limits):
+//          ṡ* = clip(k (s* − s), ±v_max),  s̈ = clip(4k (ṡ* − ṡ), ±a_max)  (critically damped, poles −2k)
+// τ_ext:   gravity r × (M g_B) with g_B = R(q)ᵀ(0, 0, −g) (free mode only: in yaw mode the bearing
+//          carries it), minus bearing damping c ω. r = r0 + (m/M) Σ s_j d_j: the platform's
+//          centre-of-mass offset r0 (plant.com_offset_*, masses at their nominal points) shifted
+//          by the mass moves (M = plant.mass, total, masses included).
 // Bench:   yaw — the bearing holds ω_x = ω_y = 0 (constraint torque), only the z equation is kept;
 //          free — three-axis spherical bearing.
-// With τ_ext = 0, R(q) H is conserved exactly by the model (checked in tests to 1e-8).
+// With τ_ext = 0, R(q) H is conserved exactly by the model, mass moves included (checked in tests
+// to 1e-8).
 //
 // Thread: configure/setters on the owning thread; derivative() is const, allocation-free and
 // called by the control thread through the sim device.
@@ -52,6 +61,13 @@ struct PlantParams {
   double beta = 0.9553166181245093;  ///< rad [cmg.beta_deg]
   double h = 2.0e-3;                ///< N·m·s [cmg.h]
   BenchMode bench = BenchMode::Free;  ///< [bench.mode]
+  // AMBS (ambs.*, ambs/ambs_geometry.h). ambsMass = 0: no moving masses.
+  double ambsMass = 0.0;                  ///< m, each moving mass, kg [ambs.mass_kg]
+  Eigen::Matrix3d ambsArms = Eigen::Matrix3d::Zero();   ///< columns d_j (unit arm directions)
+  Eigen::Matrix3d ambsLever = Eigen::Matrix3d::Zero();  ///< columns p0_j × d_j, m
+  double ambsGain = 10.0;                 ///< k, 1/s [ambs.servo_gain]
+  double ambsMaxSpeed = 0.045;            ///< m/s [ambs.max_speed]
+  double ambsMaxAccel = 5.5;              ///< m/s² [ambs.max_accel]
   std::array<UnitState, 4> units{UnitState::Enabled, UnitState::Enabled, UnitState::Enabled,
                                  UnitState::Enabled};
 };
@@ -59,7 +75,9 @@ struct PlantParams {
 class PicosatPlant {
  public:
   static constexpr std::size_t kQ = 0, kW = 4, kDelta = 7, kRate = 11, kRotor = 15, kServo = 19;
-  static constexpr std::size_t kStateSize = kServo + 4 * GimbalServo::kMaxInternalStates;
+  static constexpr std::size_t kAmbs = kServo + 4 * GimbalServo::kMaxInternalStates;  ///< s1..s3
+  static constexpr std::size_t kAmbsRate = kAmbs + 3;                                ///< ṡ1..ṡ3
+  static constexpr std::size_t kStateSize = kAmbsRate + 3;
   using State = std::array<double, kStateSize>;
 
   /// Quantities derived in a derivative evaluation (body frame, SI).
@@ -70,6 +88,8 @@ class PicosatPlant {
     Eigen::Vector3d externalTorque = Eigen::Vector3d::Zero();  ///< gravity + damping
     Eigen::Vector3d constraintTorque = Eigen::Vector3d::Zero();  ///< bearing (yaw mode)
     Vector4 gimbalTorque = Vector4::Zero();  ///< drive torque about each g_i, N·m
+    Eigen::Vector3d massTorque = Eigen::Vector3d::Zero();  ///< reaction of the AMBS masses, N·m
+    Eigen::Vector3d comOffset = Eigen::Vector3d::Zero();   ///< r = r0 + mass shift, body, m
   };
 
   PicosatPlant() = default;
@@ -88,12 +108,19 @@ class PicosatPlant {
 
   void setCommand(const Vector4& rateCommand) noexcept { command_ = rateCommand; }
   const Vector4& command() const noexcept { return command_; }
+  /// AMBS mass position targets (m along each arm from nominal), held. Control thread.
+  void setMassTargets(const Eigen::Vector3d& targets) noexcept { massTargets_ = targets; }
+  const Eigen::Vector3d& massTargets() const noexcept { return massTargets_; }
 
   /// dx/dt at time t. Never allocates; `outputs` optional.
   void derivative(const State& x, State& dxdt, double t, Outputs* outputs = nullptr) const noexcept;
 
   /// CMG momentum (rotors + gimbal relative spin), body frame, N·m·s.
   Eigen::Vector3d cmgMomentum(const State& x) const noexcept;
+  /// Momentum of the AMBS masses moving along their arms, body frame, N·m·s.
+  Eigen::Vector3d massMomentum(const State& x) const noexcept;
+  /// Centre-of-mass offset from the bearing centre with the masses where they are, body, m.
+  Eigen::Vector3d comOffset(const State& x) const noexcept;
   /// Total angular momentum about the bearing centre in the inertial frame, N·m·s.
   Eigen::Vector3d inertialMomentum(const State& x) const noexcept;
   /// Rotation body→inertial of the (normalised) quaternion in x.
@@ -107,6 +134,7 @@ class PicosatPlant {
   PyramidGeometry geometry_;
   const GimbalServo* servo_ = nullptr;
   Vector4 command_ = Vector4::Zero();
+  Eigen::Vector3d massTargets_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace cmg::core::picosat

@@ -1,5 +1,6 @@
 #include "core/rigs/picosat/picosat_sim_device.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -8,6 +9,9 @@
 #include "core/common/errors.h"
 #include "core/rigs/picosat/attitude_math.h"
 #include "core/rigs/picosat/ideal_rate_servo.h"
+#ifdef CMGLAB_PICOSAT_HAS_DRIVE
+#include "core/rigs/picosat/drive/gimbal_drive_params.h"
+#endif
 
 namespace cmg::core::picosat {
 namespace {
@@ -15,11 +19,15 @@ namespace {
 using State = PicosatPlant::State;
 using Stepper = boost::numeric::odeint::runge_kutta4<State>;
 
-const char* kSensorNames[15] = {"q0", "q1", "q2", "q3", "wx", "wy", "wz",
-                                "delta1", "delta2", "delta3", "delta4",
-                                "delta_dot1", "delta_dot2", "delta_dot3", "delta_dot4"};
+constexpr std::size_t kSensors = 18;
+const char* kSensorNames[kSensors] = {"q0", "q1", "q2", "q3", "wx", "wy", "wz",
+                                      "delta1", "delta2", "delta3", "delta4",
+                                      "delta_dot1", "delta_dot2", "delta_dot3", "delta_dot4",
+                                      "ambs1", "ambs2", "ambs3"};
 // State index of each sensor channel.
-const std::size_t kSensorState[15] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14};
+const std::size_t kSensorState[kSensors] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14,
+                                            PicosatPlant::kAmbs, PicosatPlant::kAmbs + 1,
+                                            PicosatPlant::kAmbs + 2};
 
 }  // namespace
 
@@ -32,8 +40,15 @@ DeviceLayout PicosatSimDevice::layout() {
   for (int i = 4; i < 7; ++i) l.sensors.push_back({kSensorNames[i], "rad/s", "body rate"});
   for (int i = 7; i < 11; ++i) l.sensors.push_back({kSensorNames[i], "rad", "gimbal angle"});
   for (int i = 11; i < 15; ++i) l.sensors.push_back({kSensorNames[i], "rad/s", "gimbal rate"});
+  for (int j = 15; j < 18; ++j) {
+    l.sensors.push_back({kSensorNames[j], "m", "AMBS mass position along its arm from nominal"});
+  }
   for (int i = 1; i <= 4; ++i) {
     l.actuators.push_back({"delta_dot_cmd" + std::to_string(i), "rad/s", "gimbal rate command"});
+  }
+  for (int j = 1; j <= 3; ++j) {
+    l.actuators.push_back({"ambs_cmd" + std::to_string(j), "m",
+                           "AMBS mass position command along its arm from nominal"});
   }
   return l;
 }
@@ -45,9 +60,11 @@ void PicosatSimDevice::configure(const ParameterRegistry& params, double control
   }
   const std::size_t model = static_cast<std::size_t>(params.value("plant.gimbal_model"));
   const std::string modelName = params.spec(params.indexOf("plant.gimbal_model")).choices.at(model);
+  encoderAngle_ = 0.0;
   if (modelName == "motor") {
 #ifdef CMGLAB_PICOSAT_HAS_DRIVE
     servo_ = makeMotorGimbalServo();
+    encoderAngle_ = drive::driveParamsFromRegistry(params).countAngle();
 #else
     throw ConfigError(
         "plant.gimbal_model = motor: this build has no gimbal DC-motor drive model "
@@ -65,6 +82,7 @@ void PicosatSimDevice::configure(const ParameterRegistry& params, double control
   plant_.configure(plantParamsFrom(params), servo_.get());
   bindings_ = bindParameters(params);
   maxStep_ = params.value("plant.max_step");
+  halfStroke_ = 0.5 * ambsConfigFrom(params).stroke;
   initial_ = plant_.restState(Vector4::Zero());
   x_ = initial_;
   t_ = 0.0;
@@ -77,8 +95,13 @@ void PicosatSimDevice::setInitial(std::string_view signal, double value) {
   if (!std::isfinite(value)) {
     throw InputError("initial value of " + std::string(signal) + " is not a finite number");
   }
-  for (std::size_t i = 0; i < 15; ++i) {
+  for (std::size_t i = 0; i < kSensors; ++i) {
     if (signal == kSensorNames[i]) {
+      if (i >= 15 && std::fabs(value) > halfStroke_) {
+        throw InputError("initial value of " + std::string(signal) + " = " +
+                         std::to_string(value) + " m is outside the stroke (|s| <= " +
+                         std::to_string(halfStroke_) + " m, ambs.stroke_m / 2)");
+      }
       initial_[kSensorState[i]] = value;
       if (i >= 7 && i < 11 && servo_) {
         servo_->initialInternal(i - 7, value,
@@ -102,7 +125,7 @@ void PicosatSimDevice::setInitial(std::string_view signal, double value) {
     return;
   }
   throw InputError("picosat: unknown initial value '" + std::string(signal) +
-                   "' (q0..q3, wx wy wz, delta1..4, delta_dot1..4, yaw pitch roll)");
+                   "' (q0..q3, wx wy wz, delta1..4, delta_dot1..4, ambs1..3, yaw pitch roll)");
 }
 
 void PicosatSimDevice::activate() {
@@ -114,12 +137,22 @@ void PicosatSimDevice::activate() {
   }
   t_ = 0.0;
   plant_.setCommand(Vector4::Zero());
+  // The masses' servos hold them where they start.
+  plant_.setMassTargets(Eigen::Vector3d(x_[PicosatPlant::kAmbs], x_[PicosatPlant::kAmbs + 1],
+                                        x_[PicosatPlant::kAmbs + 2]));
   State dx;
   plant_.derivative(x_, dx, t_, &outputs_);
 }
 
 ReadStatus PicosatSimDevice::read(double /*t*/, double* sensors) noexcept {
-  for (std::size_t i = 0; i < 15; ++i) sensors[i] = x_[kSensorState[i]];
+  for (std::size_t i = 0; i < kSensors; ++i) sensors[i] = x_[kSensorState[i]];
+  if (encoderAngle_ > 0.0) {
+    // DC-motor drive: the gimbal angle is what the motor-shaft encoder counts (floor to whole
+    // counts, as GimbalDrive::encoderCounts; the motor model has no gear play here).
+    for (std::size_t i = 7; i < 11; ++i) {
+      sensors[i] = std::floor(sensors[i] / encoderAngle_ + 1e-9) * encoderAngle_;
+    }
+  }
   ++health_.framesReceived;
   return ReadStatus::Ok;
 }
@@ -128,6 +161,14 @@ void PicosatSimDevice::write(double /*t*/, const double* actuators) noexcept {
   Vector4 cmd;
   for (int i = 0; i < 4; ++i) cmd[i] = std::isfinite(actuators[i]) ? actuators[i] : 0.0;
   plant_.setCommand(cmd);
+  // Mass position commands: clipped to the stroke (the linear motors' end stops); a non-finite
+  // command keeps the previous target.
+  Eigen::Vector3d targets = plant_.massTargets();
+  for (int j = 0; j < 3; ++j) {
+    const double v = actuators[4 + j];
+    if (std::isfinite(v)) targets[j] = std::clamp(v, -halfStroke_, halfStroke_);
+  }
+  plant_.setMassTargets(targets);
 }
 
 void PicosatSimDevice::advance(double dt) noexcept {
@@ -169,6 +210,13 @@ void PicosatSimDevice::describeSignals(SignalLayout& l) const {
   for (int i = 1; i <= 4; ++i) {
     l.add("plant.gimbal_torque" + std::to_string(i), "N*m", "gimbal drive torque");
   }
+  for (const char* a : {"x", "y", "z"}) {
+    l.add(std::string("plant.com_") + a, "m",
+          "true centre-of-mass offset from the bearing centre (masses where they are), body");
+  }
+  for (const char* a : {"x", "y", "z"}) {
+    l.add(std::string("plant.tau_mass_") + a, "N*m", "reaction torque of the moving AMBS masses");
+  }
 }
 
 void PicosatSimDevice::fillSignals(double* out) const noexcept {
@@ -181,6 +229,10 @@ void PicosatSimDevice::fillSignals(double* out) const noexcept {
   for (std::size_t i = 0; i < 4; ++i) {
     out[9 + i] = x_[PicosatPlant::kRotor + i];
     out[13 + i] = outputs_.gimbalTorque[static_cast<int>(i)];
+  }
+  for (int a = 0; a < 3; ++a) {
+    out[17 + a] = outputs_.comOffset[a];
+    out[20 + a] = outputs_.massTorque[a];
   }
 }
 

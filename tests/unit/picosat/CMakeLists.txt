@@ -3,7 +3,7 @@ cmglab_add_gtest(picosat_model_test
   SOURCES geometry_test.cpp steering_test.cpp envelope_test.cpp
   LIBS cmg_rig_picosat)
 cmglab_add_gtest(picosat_dynamics_test
-  SOURCES dynamics_test.cpp
+  SOURCES dynamics_test.cpp ambs_plant_test.cpp
   LIBS cmg_rig_picosat)
 cmglab_add_gtest(picosat_closed_loop_test
   SOURCES closed_loop_test.cpp
