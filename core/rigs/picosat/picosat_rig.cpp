@@ -42,7 +42,16 @@ const char* kExtraSignals[][3] = {
     {"pitch", "rad", "pitch (z-y-x Euler)"},
     {"roll", "rad", "roll (z-y-x Euler)"},
     {"w_norm", "rad/s", "body rate magnitude"},
+    {"gimbal_ref1", "rad", "gimbal 1 position reference (gimbal_position; else the measured angle)"},
+    {"gimbal_ref2", "rad", "gimbal 2 position reference (gimbal_position; else the measured angle)"},
+    {"gimbal_ref3", "rad", "gimbal 3 position reference (gimbal_position; else the measured angle)"},
+    {"gimbal_ref4", "rad", "gimbal 4 position reference (gimbal_position; else the measured angle)"},
+    {"gimbal_err_counts1", "", "gimbal 1 reference minus measured angle, encoder counts"},
+    {"gimbal_err_counts2", "", "gimbal 2 reference minus measured angle, encoder counts"},
+    {"gimbal_err_counts3", "", "gimbal 3 reference minus measured angle, encoder counts"},
+    {"gimbal_err_counts4", "", "gimbal 4 reference minus measured angle, encoder counts"},
 };
+constexpr std::size_t kExtraCount = sizeof(kExtraSignals) / sizeof(kExtraSignals[0]);
 
 }  // namespace
 
@@ -51,12 +60,29 @@ PicosatRig::PicosatRig() : layout_(PicosatSimDevice::layout()) {
   for (const auto& c : layout_.actuators) signals_.add(c.name, c.unit, c.description);
   firstExtra_ = signals_.size();
   for (const auto& s : kExtraSignals) signals_.add(s[0], s[1], s[2]);
+  for (std::size_t i = 0; i < AmbsController::kSignalCount; ++i) {
+    const char* const* a = AmbsController::signalSpec(i);
+    signals_.add(a[0], a[1], a[2]);
+  }
   modes_ = {
       {"hold", "hold the attitude at mode entry", {}},
       {"slew", "slew to the absolute z-y-x attitude (yaw, pitch, roll in rad)",
        {"yaw", "pitch", "roll"}},
       {"idle", "gimbal rates commanded to zero, attitude free", {}},
       {"gimbal_rate", "open-loop gimbal rates (rad/s)", {"rate1", "rate2", "rate3", "rate4"}},
+      {"gimbal_position",
+       "PI position loop per gimbal on encoder counts (set-points delta1..4 in rad; missing: "
+       "hold the current angle); gains gimbal_loop.Kc, .Ti, .b",
+       {"delta1", "delta2", "delta3", "delta4"}},
+      {"ambs_estimate",
+       "AMBS: accumulate the centre-of-mass least squares; hold = 1 (default) holds the attitude "
+       "at entry with the CMGs, 0 lets the platform swing with the gimbals held; reset = 1 "
+       "discards the data gathered so far",
+       {"hold", "reset"}},
+      {"ambs_balance",
+       "AMBS: move the masses to cancel the estimated offset (only its observable part when a "
+       "component is unobservable), attitude held",
+       {}},
   };
 }
 
@@ -91,6 +117,18 @@ void PicosatRig::configure(const ParameterRegistry& params, double dt) {
   const auto resolution = static_cast<std::size_t>(params.value("envelope.resolution"));
   envelope_ = computeEnvelope(plant_.beta, plant_.h, resolution);
   index_.build(envelope_);
+  // gimbal_position: encoder resolution and the PI gains (rad/s of rate command per rad).
+  double cpr = params.value("gimbal_loop.counts_per_rev");
+  if (cpr <= 0.0) cpr = params.value("motor.encoder_cpr") * params.value("motor.gear_ratio");
+  countAngle_ = 2.0 * M_PI / cpr;
+  iKc_ = params.indexOf("gimbal_loop.Kc");
+  iTi_ = params.indexOf("gimbal_loop.Ti");
+  iB_ = params.indexOf("gimbal_loop.b");
+  loopGains_ = {params.value(iKc_), params.value(iTi_), params.value(iB_)};
+  for (auto& loop : loops_) loop.configure(loopGains_, dt, countAngle_, rateMax_);
+  gimbalRef_.setZero();
+  ambs_.configure(params, plant_);
+  freeSwing_ = false;
   mode_ = kHold;
   target_ = Eigen::Quaterniond::Identity();
   openLoopRates_.setZero();
@@ -101,8 +139,18 @@ void PicosatRig::configure(const ParameterRegistry& params, double dt) {
 
 void PicosatRig::onParameter(std::size_t index, double value) noexcept {
   if (index >= bindings_.size()) return;
+  if (index == iKc_ || index == iTi_ || index == iB_) {
+    if (index == iKc_) loopGains_.Kc = value;
+    if (index == iTi_) loopGains_.Ti = value;
+    if (index == iB_) loopGains_.b = value;
+    for (auto& loop : loops_) loop.setGains(loopGains_);
+    return;
+  }
   const ParamTarget t = bindings_[index];
-  if (t == ParamTarget::RateMax) rateMax_ = value;
+  if (t == ParamTarget::RateMax) {
+    rateMax_ = value;
+    for (auto& loop : loops_) loop.setLimit(value);
+  }
   if (t == ParamTarget::StopDecel) stopDecel_ = value;
   applyParameter(t, value, &plant_, &steering_.params(), &attitude_.gains());
 }
@@ -116,7 +164,21 @@ PicosatRig::Measured PicosatRig::measure(const double* s) const noexcept {
   m.w = Eigen::Vector3d(s[4], s[5], s[6]);
   m.delta = Vector4(s[7], s[8], s[9], s[10]);
   m.rate = Vector4(s[11], s[12], s[13], s[14]);
+  m.mass = Eigen::Vector3d(s[kSensorMass], s[kSensorMass + 1], s[kSensorMass + 2]);
   return m;
+}
+
+std::int64_t PicosatRig::counts(double angle) const noexcept {
+  return static_cast<std::int64_t>(std::llround(angle / countAngle_));
+}
+
+Eigen::Vector3d PicosatRig::clusterMomentum(const Measured& m) const noexcept {
+  Vector4 hUnit;
+  for (std::size_t i = 0; i < 4; ++i) {
+    hUnit[static_cast<int>(i)] = plant_.units[i] == UnitState::Failed ? 0.0 : plant_.h;
+  }
+  return geometry_.rotorDirections(m.delta) * hUnit +
+         plant_.gimbalInertia * (geometry_.gimbalAxes() * m.rate);
 }
 
 void PicosatRig::enterMode(std::size_t mode, const double* setpoints,
@@ -135,6 +197,24 @@ void PicosatRig::enterMode(std::size_t mode, const double* setpoints,
       break;
     }
     case kIdle: break;
+    case kGimbalPosition:
+      for (int i = 0; i < 4; ++i) {
+        gimbalRef_[i] = (setpoints && std::isfinite(setpoints[i])) ? setpoints[i] : m.delta[i];
+        loops_[static_cast<std::size_t>(i)].reset(counts(m.delta[i]));
+      }
+      break;
+    case kAmbsEstimate: {
+      target_ = m.q;
+      const double hold = setpoints ? setpoints[0] : NAN;
+      const double reset = setpoints ? setpoints[1] : NAN;
+      freeSwing_ = std::isfinite(hold) && hold < 0.5;
+      ambs_.beginEstimate(std::isfinite(reset) && reset >= 0.5);
+      break;
+    }
+    case kAmbsBalance:
+      target_ = m.q;
+      ambs_.balance(m.mass);
+      break;
     case kGimbalRate:
       for (int i = 0; i < 4; ++i) {
         openLoopRates_[i] = (setpoints && std::isfinite(setpoints[i])) ? setpoints[i] : 0.0;
@@ -159,7 +239,9 @@ void PicosatRig::update(const TickInput& in, double* actuators, double* signals)
 
   Vector4 cmd = Vector4::Zero();
   att_ = AttitudeCommand{};
-  if (mode_ == kHold || mode_ == kSlew) {
+  const bool attitudeLoop = mode_ == kHold || mode_ == kSlew || mode_ == kAmbsBalance ||
+                            (mode_ == kAmbsEstimate && !freeSwing_);
+  if (attitudeLoop) {
     att_ = attitude_.update(m.q, m.w, hCmg, target_, yaw);
     steering_.compute(abar, att_.momentumRate / plant_.h, in.t, steer_);
     cmd = steer_.rates.cwiseProduct(active);
@@ -167,13 +249,26 @@ void PicosatRig::update(const TickInput& in, double* actuators, double* signals)
     // Still report the singularity measures of the current configuration.
     steering_.compute(abar, Eigen::Vector3d::Zero(), in.t, steer_);
     if (mode_ == kGimbalRate) cmd = openLoopRates_.cwiseProduct(active);
+    if (mode_ == kGimbalPosition) {
+      for (int i = 0; i < 4; ++i) {
+        cmd[i] = loops_[static_cast<std::size_t>(i)].update(gimbalRef_[i], counts(m.delta[i]));
+      }
+      cmd = cmd.cwiseProduct(active);
+    }
+  }
+  if (mode_ == kAmbsEstimate) ambs_.accumulate(in.t, m.q, m.w, clusterMomentum(m), m.mass);
+  if (!ambs_.hasTargets()) {
+    ambs_.holdMasses(m.mass);
+    ambs_.setHasTargets();
   }
   // Keep the direction of the gimbal-rate vector (and so of the torque) when a unit saturates.
   const double peak = cmd.cwiseAbs().maxCoeff();
   if (peak > rateMax_ && peak > 0.0) cmd *= rateMax_ / peak;
   for (int i = 0; i < 4; ++i) actuators[i] = cmd[i];
+  for (int j = 0; j < 3; ++j) actuators[kActuatorMass + j] = ambs_.targets()[j];
   lastCommand_ = cmd;
-  fillSignals(m, cmd, signals);
+  if (mode_ != kGimbalPosition) gimbalRef_ = m.delta;
+  fillSignals(m, actuators, signals);
 }
 
 bool PicosatRig::updateSafeStop(const TickInput& in, double* actuators, double* signals) noexcept {
@@ -184,6 +279,11 @@ bool PicosatRig::updateSafeStop(const TickInput& in, double* actuators, double* 
     lastCommand_[i] = std::abs(c) <= step ? 0.0 : c - std::copysign(step, c);
     actuators[i] = lastCommand_[i];
   }
+  // The masses stop where they are (their servos brake at the acceleration limit).
+  ambs_.holdMasses(m.mass);
+  ambs_.setHasTargets();
+  for (int j = 0; j < 3; ++j) actuators[kActuatorMass + j] = m.mass[j];
+  gimbalRef_ = m.delta;
   Matrix34 hd, cd;
   geometry_.directions(m.delta, hd, cd);
   Vector4 active;
@@ -194,21 +294,22 @@ bool PicosatRig::updateSafeStop(const TickInput& in, double* actuators, double* 
   att_ = AttitudeCommand{};
   att_.error = attitudeError(m.q, target_);
   att_.errorAngle = att_.error.norm();
-  fillSignals(m, lastCommand_, signals);
+  fillSignals(m, actuators, signals);
   return lastCommand_.isZero(0.0) && m.rate.cwiseAbs().maxCoeff() < kStopRate;
 }
 
-void PicosatRig::fillSignals(const Measured& m, const Vector4& cmd, double* s) noexcept {
+void PicosatRig::fillSignals(const Measured& m, const double* actuators, double* s) noexcept {
   s[0] = m.q.w();
   s[1] = m.q.x();
   s[2] = m.q.y();
   s[3] = m.q.z();
   for (int i = 0; i < 3; ++i) s[4 + i] = m.w[i];
   for (int i = 0; i < 4; ++i) {
-    s[7 + i] = m.delta[i];
-    s[11 + i] = m.rate[i];
-    s[15 + i] = cmd[i];
+    s[kSensorDelta + i] = m.delta[i];
+    s[kSensorRate + i] = m.rate[i];
   }
+  for (int j = 0; j < 3; ++j) s[kSensorMass + j] = m.mass[j];
+  for (std::size_t i = 0; i < kActuatorCount; ++i) s[kSensorCount + i] = actuators[i];
   double* e = s + firstExtra_;
   Vector4 hUnit;
   for (std::size_t i = 0; i < 4; ++i) {
@@ -249,6 +350,11 @@ void PicosatRig::fillSignals(const Measured& m, const Vector4& cmd, double* s) n
   e[17] = eul[1];
   e[18] = eul[2];
   e[19] = m.w.norm();
+  for (int i = 0; i < 4; ++i) {
+    e[20 + i] = gimbalRef_[i];
+    e[24 + i] = static_cast<double>(counts(gimbalRef_[i]) - counts(m.delta[i]));
+  }
+  ambs_.fillSignals(m.q, m.mass, e + kExtraCount);
 }
 
 }  // namespace cmg::core::picosat

@@ -2,12 +2,15 @@
 // The picosat Rig implementation (see picosat_rig.h for the signals, modes and safe stop).
 // Exposed for tests and benchmarks that drive the rig by hand. Thread: see core/rig/rig.h.
 
+#include <array>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include "core/rig/rig.h"
+#include "core/rigs/picosat/ambs_controller.h"
 #include "core/rigs/picosat/attitude_controller.h"
+#include "core/rigs/picosat/drive/gimbal_position_loop.h"
 #include "core/rigs/picosat/momentum_envelope.h"
 #include "core/rigs/picosat/picosat_params.h"
 #include "core/rigs/picosat/singular_point_index.h"
@@ -17,7 +20,13 @@ namespace cmg::core::picosat {
 
 class PicosatRig final : public Rig {
  public:
-  enum Mode : std::size_t { kHold = 0, kSlew = 1, kIdle = 2, kGimbalRate = 3 };
+  enum Mode : std::size_t {
+    kHold = 0, kSlew = 1, kIdle = 2, kGimbalRate = 3, kGimbalPosition = 4, kAmbsEstimate = 5,
+    kAmbsBalance = 6
+  };
+  /// Sensor channels (DeviceLayout order) and actuator channels.
+  static constexpr std::size_t kSensorDelta = 7, kSensorRate = 11, kSensorMass = 15,
+                               kSensorCount = 18, kActuatorMass = 4, kActuatorCount = 7;
 
   PicosatRig();
 
@@ -38,15 +47,22 @@ class PicosatRig final : public Rig {
   /// The envelope sampled at configure (cmg.beta_deg, cmg.h, envelope.resolution).
   const Envelope& envelope() const { return envelope_; }
   const Eigen::Quaterniond& target() const { return target_; }
+  /// Gimbal-side angle of one encoder count used by gimbal_position, rad.
+  double countAngle() const { return countAngle_; }
+  const AmbsController& ambs() const { return ambs_; }
 
  private:
   struct Measured {
     Eigen::Quaterniond q;
     Eigen::Vector3d w;
     Vector4 delta, rate;
+    Eigen::Vector3d mass;  // AMBS mass positions, m
   };
   Measured measure(const double* sensors) const noexcept;
-  void fillSignals(const Measured& m, const Vector4& cmd, double* signals) noexcept;
+  /// CMG cluster momentum (rotors + gimbal spin) from the measured gimbal angles and rates.
+  Eigen::Vector3d clusterMomentum(const Measured& m) const noexcept;
+  void fillSignals(const Measured& m, const double* actuators, double* signals) noexcept;
+  std::int64_t counts(double angle) const noexcept;
 
   DeviceLayout layout_;
   SignalLayout signals_;
@@ -69,6 +85,15 @@ class PicosatRig final : public Rig {
   SteeringResult steer_;
   AttitudeCommand att_;
   std::size_t firstExtra_ = 0;  // index of the first signal after sensors and actuators
+  // gimbal_position: PI on encoder counts per gimbal, output = rate command (rad/s).
+  std::array<drive::GimbalPositionLoop, 4> loops_;
+  drive::PositionLoopGains loopGains_;
+  Vector4 gimbalRef_ = Vector4::Zero();
+  double countAngle_ = 1e-3;
+  std::size_t iKc_ = SIZE_MAX, iTi_ = SIZE_MAX, iB_ = SIZE_MAX;
+  // AMBS.
+  AmbsController ambs_;
+  bool freeSwing_ = false;
 };
 
 }  // namespace cmg::core::picosat
