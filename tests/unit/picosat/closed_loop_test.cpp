@@ -186,5 +186,53 @@ TEST(PicosatClosedLoop, LimitsNameRegistryParameters) {
   }
 }
 
+TEST(PicosatClosedLoop, GimbalPositionGainsChangeLive) {
+  // Two identical runs of the position loop; in the second the gain is lowered at a tick
+  // boundary through onParameter (what a sequence "set" or the GUI does): the command changes
+  // from that tick on.
+  std::vector<double> cmd[2];
+  for (int pass = 0; pass < 2; ++pass) {
+    Harness h;
+    h.start();
+    h.mode("gimbal_position", {0.01, -0.01, 0.01, -0.01});
+    h.run(0.01);
+    if (pass == 1) {
+      const std::size_t kc = h.params.indexOf("gimbal_loop.Kc");
+      h.rig->onParameter(kc, 10.0);
+    }
+    h.run(0.005);
+    cmd[pass] = h.actuators;
+    EXPECT_FALSE(h.sawNaN);
+  }
+  EXPECT_GT(std::fabs(cmd[0][0] - cmd[1][0]), 1e-3);
+}
+
+TEST(PicosatClosedLoop, AmbsBalanceWithoutDataOrBeyondTheStrokeMovesNothing) {
+  {
+    Harness h;
+    h.params.setFromText("bench.mode", "free");
+    h.start();
+    h.mode("ambs_balance");
+    h.run(0.2);
+    EXPECT_EQ(h.signal("ambs.balance_status"), -2.0);
+    for (int j = 1; j <= 3; ++j) EXPECT_EQ(h.signal(("ambs" + std::to_string(j)).c_str()), 0.0);
+  }
+  {
+    // 15 mm of offset needs the masses ~0.7 m out: refused, never clipped.
+    Harness h;
+    h.params.setFromText("bench.mode", "free");
+    h.params.setFromText("plant.com_offset_x", "0.015");
+    h.start();
+    h.mode("ambs_estimate", {1.0, 1.0});
+    h.run(0.05);
+    EXPECT_EQ(h.signal("ambs.rows"), 3.0 * 49);
+    h.mode("ambs_balance");
+    h.run(0.2);
+    EXPECT_EQ(h.signal("ambs.balance_status"), -1.0);
+    EXPECT_EQ(h.signal("ambs.moving"), 0.0);
+    for (int j = 1; j <= 3; ++j) EXPECT_EQ(h.signal(("ambs_cmd" + std::to_string(j)).c_str()), 0.0);
+  }
+}
+
 }  // namespace
 }  // namespace cmg::core::picosat
