@@ -123,6 +123,7 @@ void ParameterPanel::setApplier(ParameterApplier applier) {
 void ParameterPanel::setRegistry(core::ParameterRegistry* registry) {
   registry_ = registry;
   undo_->clear();
+  message_->clear();  // the last edit belonged to the previous registry
   rebuild();
 }
 
@@ -175,7 +176,7 @@ void ParameterPanel::setRunning(bool running) {
   running_ = running;
   if (!registry_) return;
   updating_ = true;
-  for (std::size_t i = 0; i < items_.size(); ++i) {
+  for (std::size_t i = 0; i < items_.size() && i < registry_->size(); ++i) {
     const bool editable = registry_->spec(i).live || !running;
     Qt::ItemFlags flags = Qt::ItemIsEnabled | Qt::ItemIsSelectable;
     if (editable) flags |= Qt::ItemIsEditable;

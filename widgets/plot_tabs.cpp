@@ -55,7 +55,7 @@ PlotTabs::PlotTabs(QWidget* parent) : QWidget(parent) {
   connect(autoscale_, &QCheckBox::toggled, this, &PlotTabs::applyToolbar);
   connect(decimate_, &QCheckBox::toggled, this, &PlotTabs::applyToolbar);
   connect(tabs_, &QTabWidget::currentChanged, this, &PlotTabs::refresh);
-  connect(exportButton, &QPushButton::clicked, this, &PlotTabs::exportDialog);
+  connect(exportButton, &QPushButton::clicked, this, &PlotTabs::exportWithDialog);
 }
 
 void PlotTabs::setSource(const TelemetryBuffer* buffer, const core::SignalLayout* layout) {
@@ -69,8 +69,19 @@ void PlotTabs::clearTabs() {
   while (tabs_->count() > 0) {
     QWidget* w = tabs_->widget(0);
     tabs_->removeTab(0);
-    delete w;
+    if (borrowed_.contains(w)) {
+      w->hide();
+      w->setParent(this);
+    } else {
+      delete w;
+    }
   }
+  borrowed_.clear();
+}
+
+void PlotTabs::addPanelTab(const QString& title, QWidget* panel, int index) {
+  borrowed_.push_back(panel);
+  tabs_->insertTab(index < 0 ? tabs_->count() : index, panel, title);
 }
 
 QVector<StripChart*> PlotTabs::addStripTab(const QString& title, const QVector<QStringList>& charts) {
@@ -163,7 +174,7 @@ bool PlotTabs::exportCurrent(const QString& path, QString* error) {
   if (auto* p = qobject_cast<XyPlot*>(tabs_->widget(current))) return p->exportImage(path, error);
   const auto charts = chartsIn(current);
   if (charts.isEmpty()) {
-    if (error) *error = tr("nothing to export");
+    if (error) *error = tr("the current tab '%1' has no plot to export").arg(tabs_->tabText(current));
     return false;
   }
   if (charts.size() == 1) return charts.first()->exportImage(path, error);
@@ -190,7 +201,7 @@ bool PlotTabs::exportCurrentCsv(const QString& path, QString* error) {
   return true;
 }
 
-void PlotTabs::exportDialog() {
+void PlotTabs::exportWithDialog() {
   const QString path = QFileDialog::getSaveFileName(this, tr("Export plot"), QString(),
                                                     tr("PNG image (*.png);;SVG image (*.svg);;CSV of visible range (*.csv)"));
   if (path.isEmpty()) return;

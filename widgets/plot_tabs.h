@@ -37,6 +37,10 @@ class PlotTabs : public QWidget {
   /// A tab of stacked strip charts, one per entry of `charts` (each a list of signal names).
   QVector<StripChart*> addStripTab(const QString& title, const QVector<QStringList>& charts);
   XyPlot* addXyTab(const QString& title, const QString& x, const QString& y, double trail_s);
+  /// A tab showing a panel the caller owns (the 3D envelope view): clearTabs() gives it back
+  /// (hidden, parented to this widget) instead of deleting it. The toolbar does not act on it.
+  /// `index` < 0 appends.
+  void addPanelTab(const QString& title, QWidget* panel, int index = -1);
 
   /// Every strip chart / XY plot in every tab.
   QVector<StripChart*> stripCharts() const;
@@ -57,6 +61,10 @@ class PlotTabs : public QWidget {
   /// Overlay of a recorded run on every strip chart (nullptr clears it).
   void setOverlay(const TelemetryBuffer* buffer, const core::SignalLayout* layout, const QString& label);
 
+  /// Asks for a file (PNG, SVG or CSV of the visible range) and exports the current tab; a
+  /// failure is shown in a message box. The toolbar's Export… and File → Export call it.
+  void exportWithDialog();
+
   /// Exports the current tab; chart N of a stacked tab goes to "<base>-N.<suffix>".
   bool exportCurrent(const QString& path, QString* error = nullptr);
   bool exportCurrentCsv(const QString& path, QString* error = nullptr);
@@ -64,13 +72,13 @@ class PlotTabs : public QWidget {
  private:
   QVector<StripChart*> chartsIn(int tab) const;
   void applyToolbar();
-  void exportDialog();
 
   QTabWidget* tabs_;
   QDoubleSpinBox* window_;
   QCheckBox* pause_;
   QCheckBox* autoscale_;
   QCheckBox* decimate_;
+  QVector<QWidget*> borrowed_;  // panels of addPanelTab(), not owned
   const TelemetryBuffer* buffer_ = nullptr;
   const core::SignalLayout* layout_ = nullptr;
 };

@@ -24,16 +24,18 @@ StopPanel::StopPanel(QWidget* parent) : QWidget(parent) {
   stop_->setToolTip(tr("Software STOP: controlled stop of the rig to its safe state, then a latched "
                        "fault. Shortcut %1 works from anywhere in the window.")
                         .arg(stopKey().toString(QKeySequence::NativeText)));
-  auto* notice = new QLabel(tr("Software stop — <b>not</b> the rig's hardwired emergency stop. "
-                               "Keep the hardware E-stop within reach."),
+  // Explicit line breaks, no word wrap: a wrapped label's height depends on its width, which the
+  // dock's minimum size does not follow, and the text would slide under the STOP button.
+  auto* notice = new QLabel(tr("Software stop — <b>not</b> the rig's<br>hardwired emergency stop. "
+                               "Keep the<br>hardware E-stop within reach."),
                             this);
   notice->setObjectName("stopNotice");
-  notice->setWordWrap(true);
   state_ = new QLabel(tr("State: —"), this);
   state_->setObjectName("safetyState");
   fault_ = new QLabel(tr("No fault latched"), this);
   fault_->setObjectName("faultLabel");
   fault_->setWordWrap(true);
+  fault_->setMinimumHeight(2 * fault_->fontMetrics().lineSpacing() + 8);
   reset_ = new QPushButton(tr("Reset fault (re-arm)…"), this);
   reset_->setObjectName("resetButton");
   reset_->setAutoDefault(false);

@@ -70,7 +70,7 @@ void addRunCommand(CLI::App& root, CommandContext& context) {
     std::cerr << ", checks " << outcome.summary["checks"].size() - failed << "/"
               << outcome.summary["checks"].size() << " passed\n";
     const auto& timing = outcome.summary["timing"];
-    if (options->realtime) {
+    if (outcome.summary.value("realtime", false)) {
       std::fprintf(stderr,
                    "cmglab run: timing at %.0f Hz: jitter p50 %.1f us, p99 %.1f us, max %.1f us; "
                    "compute p99 %.1f us; overruns %llu (%llu events); %s\n",

@@ -52,7 +52,12 @@ EventLine describeEvent(const core::Event& e, const core::ControlSession& sessio
       return {2, e.index == 0 ? QObject::tr("watchdog: %1 consecutive deadlines missed").arg(e.a)
                               : QObject::tr("watchdog: control thread stalled %1 s").arg(e.a, 0, 'g', 3)};
     case EventCode::StopRequested: return {2, QObject::tr("STOP requested (software stop)")};
-    case EventCode::SafeStateReached: return {1, QObject::tr("safe state reached")};
+    case EventCode::SafeStateReached:
+      if (e.index == 1)
+        return {2, QObject::tr("safe state assumed: link down %1 s, longer than the device's failsafe "
+                               "— its firmware watchdog has stopped the motors (rig state not observed)")
+                       .arg(e.a, 0, 'f', 2)};
+      return {1, QObject::tr("safe state reached")};
     case EventCode::FaultReset: return {1, QObject::tr("fault reset: re-armed, holding position")};
     case EventCode::CommandRefused:
       return {1, QObject::tr("command %1 refused: %2")

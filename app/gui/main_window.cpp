@@ -41,6 +41,7 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   setWindowTitle(tr("cmglab — CMG laboratory"));
   run_ = new RunController(this);
   run_->setRealtime(options.realtime);
+  run_->setRtPriority(options.rtPriority);
   if (!options.runsDir.empty()) run_->setRunsDir(QString::fromStdString(options.runsDir));
   plots_ = new widgets::PlotTabs(this);
   setCentralWidget(plots_);
@@ -54,8 +55,8 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   runs_->setRunsDir(run_->runsDir());
   feeder_ = std::make_unique<EnvelopeFeeder>(envelope_);
 
-  addDock(tr("Safety — STOP"), "safetyDock", stop_, Qt::RightDockWidgetArea);
-  addDock(tr("Sequence"), "sequenceDock", sequence_, Qt::RightDockWidgetArea);
+  QDockWidget* safetyDock = addDock(tr("Safety — STOP"), "safetyDock", stop_, Qt::RightDockWidgetArea, false);
+  QDockWidget* sequenceDock = addDock(tr("Sequence"), "sequenceDock", sequence_, Qt::RightDockWidgetArea);
   QDockWidget* paramDock = addDock(tr("Parameters"), "parameterDock", params_, Qt::LeftDockWidgetArea);
   QDockWidget* signalDock = addDock(tr("Signals"), "signalDock", signals_, Qt::LeftDockWidgetArea);
   tabifyDockWidget(paramDock, signalDock);
@@ -64,8 +65,7 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   QDockWidget* runsDock = addDock(tr("Runs"), "runsDock", runs_, Qt::BottomDockWidgetArea);
   tabifyDockWidget(logDock, runsDock);
   logDock->raise();
-  envelopeDock_ = addDock(tr("Momentum envelope"), "envelopeDock", envelope_, Qt::RightDockWidgetArea);
-  envelopeDock_->hide();
+  envelope_->hide();  // shown as a plot tab for the picosat rig (openRig)
 
   // Toolbar: rig selector and device connection.
   QToolBar* bar = addToolBar(tr("Rig"));
@@ -110,6 +110,7 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
     if (run_->rig() == QLatin1String("picosat")) feeder_->update(*run_->parameters());
     updatePlannedLoop();
   });
+  connect(run_, &RunController::parametersReplaced, this, [this] { params_->setRegistry(run_->parameters()); });
   connect(run_, &RunController::armed, this, &MainWindow::onArmed);
   connect(run_, &RunController::frame, this, &MainWindow::onFrame);
   connect(run_, &RunController::statusChanged, this, &MainWindow::onStatus);
@@ -154,6 +155,11 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   connect(stop_, &widgets::StopPanel::resetRequested, this, [this] { run_->reset(); });
 
   resize(1400, 900);
+  // First-use proportions (a saved layout replaces them): the sequence panel wide enough for its
+  // buttons and check table, the STOP panel only as tall as it needs.
+  resizeDocks({safetyDock, sequenceDock, paramDock}, {400, 400, 300}, Qt::Horizontal);
+  resizeDocks({safetyDock, sequenceDock}, {stop_->sizeHint().height(), 600}, Qt::Vertical);
+  resizeDocks({logDock}, {220}, Qt::Vertical);
   if (persist_) {
     QSettings settings;
     restoreGeometry(settings.value("window/geometry").toByteArray());
@@ -170,9 +176,16 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
 
 MainWindow::~MainWindow() = default;
 
-QDockWidget* MainWindow::addDock(const QString& title, const QString& name, QWidget* panel, Qt::DockWidgetArea area) {
+QDockWidget* MainWindow::addDock(const QString& title, const QString& name, QWidget* panel,
+                                 Qt::DockWidgetArea area, bool scrolls) {
   auto* dock = new QDockWidget(title, this);
   dock->setObjectName(name);
+  if (!scrolls) {
+    // The STOP panel: never partly scrolled out of sight; its dock is at least as tall as it.
+    dock->setWidget(panel);
+    addDockWidget(area, dock);
+    return dock;
+  }
   // Each panel scrolls inside its dock, so that the docks' minimum sizes never add up to more than
   // a laptop screen (stacked panels otherwise push the window past the screen's bottom edge).
   auto* scroll = new QScrollArea(dock);
@@ -186,7 +199,9 @@ QDockWidget* MainWindow::addDock(const QString& title, const QString& name, QWid
 
 void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
-  file->addAction(tr("Export current plot…"), plots_, [this] { plots_->findChild<QPushButton*>(); });
+  QAction* exportPlot = file->addAction(tr("&Export current plot…"), plots_, &widgets::PlotTabs::exportWithDialog);
+  exportPlot->setObjectName("exportPlotAction");
+  exportPlot->setShortcut(QKeySequence(tr("Ctrl+E")));
   file->addSeparator();
   file->addAction(tr("&Quit"), this, &QWidget::close, QKeySequence::Quit);
   QMenu* runMenu = menuBar()->addMenu(tr("&Run"));
@@ -204,7 +219,6 @@ QString MainWindow::openRig(const QString& rig, const QString& device) {
   if (!error.isEmpty()) return error;
   rigBox_->setCurrentText(rig);
   setupRigPlots(plots_, rig);
-  params_->setRegistry(run_->parameters());
   QStringList presets;
   try {
     for (const auto& f : core::presetFiles(rig.toStdString())) presets << QString::fromStdString(f);
@@ -212,9 +226,12 @@ QString MainWindow::openRig(const QString& rig, const QString& device) {
   }
   sequence_->setPresets(presets);
   sequence_->setSequence(nullptr);
-  const bool picosat = rig == QLatin1String("picosat");
-  envelopeDock_->setVisible(picosat);
-  if (picosat) feeder_->update(*run_->parameters(), true);
+  if (rig == QLatin1String("picosat")) {
+    // The 3D view needs room to be read: a tab of the central plot area, next to the attitude
+    // plots, rather than a dock squeezed between the safety and sequence panels.
+    plots_->addPanelTab(tr(kEnvelopeTab), envelope_, 1);
+    feeder_->update(*run_->parameters(), true);
+  }
   error = run_->connectDevice(device);
   // Open the paper's maneuver ready to start (a lab user should not need the docs for it).
   for (const QString& p : presets) {
@@ -284,7 +301,7 @@ void MainWindow::onFrame() {
   plots_->refresh();
   status_->update(*run_);
   if (run_->rig() == QLatin1String("ecp750")) updatePlannedLoop();
-  if (envelopeDock_->isVisible() && run_->buffer()) feeder_->frame(run_->layout(), *run_->buffer());
+  if (envelope_->isVisible() && run_->buffer()) feeder_->frame(run_->layout(), *run_->buffer());
 }
 
 void MainWindow::onStatus() {

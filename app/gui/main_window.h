@@ -1,7 +1,8 @@
 #pragma once
 // The cmglab main window. It only lays out and wires: one class per panel (widgets/), the
 // RunController bridge to the control thread, the status bar. Docks (parameters, signals,
-// sequence, safety/STOP, event log, envelope) are saved and restored with QSettings.
+// sequence, safety/STOP, event log, runs) are saved and restored with QSettings; the picosat 3D
+// envelope view is a tab of the central plot area.
 //
 // Thread: GUI thread.
 
@@ -52,7 +53,6 @@ class MainWindow : public QMainWindow {
   widgets::StopPanel* stopPanel() const { return stop_; }
   widgets::EventLog* eventLog() const { return log_; }
   widgets::EnvelopePanel* envelopePanel() const { return envelope_; }
-  QDockWidget* envelopeDock() const { return envelopeDock_; }
   StatusPanel* statusPanel() const { return status_; }
   widgets::RunsPanel* runsPanel() const { return runs_; }
   /// Overlays the recorded run at `dir` on the live strip charts. Returns "" or the error.
@@ -63,7 +63,9 @@ class MainWindow : public QMainWindow {
   void closeEvent(QCloseEvent* event) override;
 
  private:
-  QDockWidget* addDock(const QString& title, const QString& name, QWidget* panel, Qt::DockWidgetArea area);
+  /// `scrolls`: the panel scrolls inside its dock (false: the dock is never smaller than it).
+  QDockWidget* addDock(const QString& title, const QString& name, QWidget* panel,
+                       Qt::DockWidgetArea area, bool scrolls = true);
   void buildMenus();
   void onArmed();
   void onFrame();
@@ -82,7 +84,6 @@ class MainWindow : public QMainWindow {
   widgets::EnvelopePanel* envelope_;
   widgets::RunsPanel* runs_;
   std::unique_ptr<LoadedRun> overlay_;
-  QDockWidget* envelopeDock_;
   StatusPanel* status_;
   std::unique_ptr<EnvelopeFeeder> feeder_;
   QComboBox* rigBox_;

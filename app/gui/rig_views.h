@@ -15,6 +15,8 @@ namespace cmg::app {
 
 /// Title of the ECP base-space XY tab (the planned rectangle goes there).
 inline const char* kBaseSpaceTab = "Base space q1–q2";
+/// Title of the picosat 3D momentum-envelope tab (the envelope panel, owned by the window).
+inline const char* kEnvelopeTab = "Envelope 3D";
 
 /// Replaces the tabs with the rig's default strip charts and XY plots.
 void setupRigPlots(widgets::PlotTabs* tabs, const QString& rig);

@@ -42,6 +42,9 @@ QString RunController::setRig(const QString& rig) {
     teardown();
     rig_ = rig;
     params_ = std::move(params);
+    // Before anything else hears of the new rig: views holding indices into the old registry
+    // (the parameter panel) must rebuild first.
+    Q_EMIT parametersReplaced();
     sequence_.reset();
     sequenceFile_.clear();
     // Until a run is armed the plots know the rig's own signals (empty buffer).
@@ -102,7 +105,9 @@ QString RunController::arm() {
     }
     session->activate();
     core::ControlLoopConfig config;
-    config.realtime = realtime_;
+    // A real device runs on the wall clock whatever the preview setting: its firmware does.
+    config.realtime = realtime_ || !session->device().isSimulated();
+    config.rtPriority = rtPriority_;
     config.autoStart = false;        // Start is the user's deliberate act
     config.endOnSequenceEnd = true;  // the checks are judged when the sequence ends
     config.endWhenSafe = false;      // a trip stays Faulted (latched) until Reset
@@ -201,7 +206,7 @@ QString RunController::startRecording() {
       info.sequenceFile = sequenceFile_.toStdString();
     }
     info.period_s = session_->dt();
-    info.realtime = realtime_;
+    info.realtime = realtime_ || !session_->device().isSimulated();
     core::EventNames names;
     names.params = &session_->parameters();
     names.limits = session_->rig().limits();
@@ -294,6 +299,11 @@ QString RunController::stateName() const {
 }
 
 std::uint64_t RunController::framesDropped() const { return consumer_ ? consumer_->frameDrops() : 0; }
+
+QString RunController::scheduling() const {
+  if (!loop_ || !loop_->schedulingApplied()) return {};
+  return QString::fromStdString(loop_->scheduling());
+}
 
 QString RunController::linkText() const {
   if (!session_) return tr("no device");

@@ -49,6 +49,14 @@ class RunController : public QObject {
   /// then drops what it cannot take). Default true (real time). Takes effect at the next arm.
   void setRealtime(bool on) { realtime_ = on; }
   bool realtime() const { return realtime_; }
+  /// Real-time runs: SCHED_FIFO priority requested for the control thread (default 50, as
+  /// `cmglab run --realtime`; 0: do not ask). Without CAP_SYS_NICE / RLIMIT_RTPRIO the loop runs
+  /// as a normal thread and scheduling() says why. With it, the GUI thread, the X server and the
+  /// OpenGL rasteriser can no longer delay a control tick. Next arm.
+  void setRtPriority(int priority) { rtPriority_ = priority; }
+  int rtPriority() const { return rtPriority_; }
+  /// Scheduling the control thread of the armed run got ("SCHED_FIFO 50", "SCHED_OTHER (...)").
+  QString scheduling() const;
   /// Seconds of telemetry the plots keep (default 120). Next arm.
   void setHistorySeconds(double s) { history_s_ = s; }
 
@@ -115,6 +123,8 @@ class RunController : public QObject {
   void frame();
   /// A new run was armed: layout() and buffer() were replaced.
   void armed();
+  /// setRig() replaced parameters(): every index into the old registry is void.
+  void parametersReplaced();
   /// The loop state, fault or connection changed.
   void statusChanged();
   void logLine(double t, int level, const QString& text);
@@ -138,6 +148,7 @@ class RunController : public QObject {
   QString sequenceFile_;
   double rateHz_ = 1000.0;
   bool realtime_ = true;
+  int rtPriority_ = 50;
   double history_s_ = 120.0;
   core::ParameterRegistry params_;
   std::shared_ptr<core::Sequence> sequence_;

@@ -14,6 +14,7 @@ struct GuiOptions {
                                ///< single-loop preset when there is one)
   bool restoreLayout = true;   ///< restore the dock layout saved with QSettings
   bool realtime = true;        ///< false: simulate as fast as possible (tests, previews)
+  int rtPriority = 50;         ///< SCHED_FIFO priority tried for the control thread (0: none)
   std::string runsDir;         ///< where runs are recorded; empty: core::defaultRunsDir()
 };
 

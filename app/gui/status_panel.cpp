@@ -29,6 +29,11 @@ void StatusPanel::update(const RunController& run) {
   rate_->setText(t.period_s > 0 ? tr("Loop %1 Hz").arg(1.0 / t.period_s, 0, 'f', 0)
                                 : tr("Loop %1 Hz (set)").arg(run.rateHz(), 0, 'f', 0));
   jitter_->setText(tr("Jitter p99 %1 µs (max %2)").arg(t.jitterP99_s * 1e6, 0, 'f', 0).arg(t.jitterMax_s * 1e6, 0, 'f', 0));
+  // Which scheduling the control thread got: a user reading the jitter needs to know whether the
+  // loop is real-time scheduled or shares the CPU with the GUI.
+  const QString sched = run.scheduling();
+  jitter_->setToolTip(tr("Control-loop wake-up lateness against its absolute deadline: p99 (max).\n"
+                         "Control thread: %1").arg(sched.isEmpty() ? tr("not running") : sched));
   QString link = run.linkText();
   if (run.framesDropped() > 0) link += tr(", %1 plot frames dropped").arg(run.framesDropped());
   link_->setText(tr("Link: %1").arg(link));

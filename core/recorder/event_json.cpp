@@ -68,7 +68,14 @@ nlohmann::json eventToJson(const Event& e, const EventNames& n) {
       j["bound"] = num(e.b);
       break;
     case EventCode::StopRequested: j["type"] = "stop_requested"; break;
-    case EventCode::SafeStateReached: j["type"] = "safe_state_reached"; break;
+    case EventCode::SafeStateReached:
+      j["type"] = "safe_state_reached";
+      if (e.index == 1) {
+        // Not observed: the link was down and the device's firmware watchdog stopped the rig.
+        j["by"] = "device_failsafe";
+        j["link_down_s"] = num(e.a);
+      }
+      break;
     case EventCode::FaultReset: j["type"] = "fault_reset"; break;
     case EventCode::CommandRefused:
       j["type"] = "command_refused";

@@ -94,6 +94,13 @@ class Device {
   virtual void fillSignals(double* /*out*/) const noexcept {}
 
   virtual DeviceHealth health() const noexcept { return {}; }
+
+  /// The device's own failsafe: how long after the last command it received it stops its
+  /// actuators by itself (a firmware watchdog), s; 0 when it has none the host can rely on.
+  /// When the link is lost the host can neither command nor observe the rig: the session then
+  /// takes the safe state as reached once the link has been down for this long (and says that the
+  /// state was not observed). A device answering 0 stays Stopping until its link returns.
+  virtual double failsafeTimeout_s() const noexcept { return 0.0; }
 };
 
 }  // namespace cmg::core

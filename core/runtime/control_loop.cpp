@@ -178,6 +178,7 @@ void ControlLoop::start() {
   threadRunning_.store(true, std::memory_order_release);
   thread_ = std::thread([this] {
     applySchedulingPolicy();
+    schedulingApplied_.store(true, std::memory_order_release);
     run();
   });
 }
@@ -391,6 +392,8 @@ void ControlLoop::translateSessionEvents() noexcept {
       }
       case SessionEventCode::SafeStateReached:
         e.code = EventCode::SafeStateReached;
+        e.index = static_cast<std::uint32_t>(s.a);  // 1: assumed from the device's failsafe
+        e.a = s.value;                              // link down for this long, s
         break;
       case SessionEventCode::FaultReset:
         e.code = EventCode::FaultReset;

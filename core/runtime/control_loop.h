@@ -193,8 +193,13 @@ class ControlLoop final {
   const ControlSession& session() const noexcept { return session_; }
   /// Watchdog trips (missed deadlines / stall) raised by the loop.
   std::uint64_t watchdogTrips() const noexcept { return watchdogTrips_; }
-  /// Scheduling policy the control thread got ("SCHED_FIFO 50", "SCHED_OTHER (...)").
+  /// Scheduling policy the control thread got ("SCHED_FIFO 50", "SCHED_OTHER (...)"). Read it
+  /// after join(), or from the owner once schedulingApplied() is true (the control thread
+  /// writes it once, before its first pass, and publishes it with that flag).
   const std::string& scheduling() const noexcept { return scheduling_; }
+  bool schedulingApplied() const noexcept {
+    return schedulingApplied_.load(std::memory_order_acquire);
+  }
   TimingSnapshot timing() const noexcept { return scheduler_.snapshot(); }
   const DeadlineScheduler& scheduler() const noexcept { return scheduler_; }
   /// Parameter changes applied / refused, commands refused, during the run.
@@ -257,6 +262,7 @@ class ControlLoop final {
   std::vector<std::string> limitNames_;
   std::atomic<bool> everStarted_{false};
   std::string scheduling_ = "SCHED_OTHER";  // written by the control thread before it runs
+  std::atomic<bool> schedulingApplied_{false};  // release after scheduling_ is written
   std::uint64_t watchdogTrips_ = 0;
   std::uint64_t paramsApplied_ = 0;
   std::uint64_t paramsRefused_ = 0;

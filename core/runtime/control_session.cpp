@@ -215,7 +215,12 @@ void ControlSession::tick() noexcept {
   in.status = device_->read(t, sensors_.data());
 
   if (holdPending_ && !safety_.latched()) enterHold(sensors_.data());
-  if (in.status == ReadStatus::Lost) latch(FaultCode::LinkLost, -1, 0.0, 0.0);
+  if (in.status == ReadStatus::Lost) {
+    latch(FaultCode::LinkLost, -1, 0.0, 0.0);
+    ++lostTicks_;
+  } else {
+    lostTicks_ = 0;
+  }
 
   double* sig = signals_.data();
   if (!safety_.latched()) {
@@ -247,13 +252,27 @@ void ControlSession::tick() noexcept {
   skipRequested_ = false;
   if (safety_.latched()) {
     // Same tick as the trip: the actuators written below are already the safe-stop commands.
-    const bool safe = rig_->updateSafeStop(in, actuators_.data(), sig);
+    bool safe = rig_->updateSafeStop(in, actuators_.data(), sig);
+    // With the link down the rig can be neither commanded nor observed, so the controlled stop
+    // can never be seen to finish. The device's own failsafe (its firmware watchdog) stops the
+    // actuators once it has heard no command for failsafeTimeout_s; its clock started before our
+    // Lost did (the last command that reached it is older than the last telemetry we got), so
+    // counting from our first Lost tick is conservative. The event says the state is assumed.
+    bool byFailsafe = false;
+    const double failsafe = device_->failsafeTimeout_s();
+    if (!safe && failsafe > 0.0 && lostTicks_ > 0 &&
+        static_cast<double>(lostTicks_) * dt_ >= failsafe) {
+      safe = true;
+      byFailsafe = true;
+    }
     if (safe && safety_.state() == SafetyState::Stopping) {
       safety_.noteSafeReached(tick_, t);
       SessionEvent e;
       e.code = SessionEventCode::SafeStateReached;
       e.tick = tick_;
       e.t = t;
+      e.a = byFailsafe ? 1 : 0;
+      e.value = byFailsafe ? static_cast<double>(lostTicks_) * dt_ : 0.0;
       push(e);
     }
   }

@@ -170,6 +170,7 @@ class ControlSession {
   std::size_t eventCount_ = 0;
   std::uint64_t eventsDropped_ = 0;
   std::uint64_t tick_ = 0;
+  std::uint64_t lostTicks_ = 0;  // consecutive ticks the device read Lost
   bool configured_ = false;
   bool startRequested_ = false;
   bool skipRequested_ = false;

@@ -112,7 +112,10 @@ RunOutcome runHeadless(const RunOptions& options) {
   // ---- the run: the control loop on its own thread, this thread collects events ----------
   SteadyClock clock;
   ControlLoopConfig config;
-  config.realtime = options.realtime;
+  // A real device is always paced on the wall clock: its firmware runs in real time, and an
+  // as-fast-as-possible loop would flood it with commands. --realtime only matters for the twin.
+  const bool realtime = options.realtime || !session.device().isSimulated();
+  config.realtime = realtime;
   config.autoStart = true;
   config.endOnSequenceEnd = true;
   config.minDuration_s = std::isfinite(options.duration_s) ? options.duration_s : 0.0;
@@ -151,7 +154,7 @@ RunOutcome runHeadless(const RunOptions& options) {
     info.sequence = sequence ? sequence->name : "";
     info.sequenceFile = options.sequenceFile;
     info.period_s = session.dt();
-    info.realtime = options.realtime;
+    info.realtime = realtime;
     recorder = std::make_unique<Recorder>(
         options.runsDir.empty() ? defaultRunsDir() : options.runsDir, info, loop.frameLayout(),
         session.parameters(), names, *recorderConsumer);
@@ -174,7 +177,7 @@ RunOutcome runHeadless(const RunOptions& options) {
   while (!loop.done()) {
     if (gStopSignal != 0 && !stopSent) stopSent = loop.post(CommandType::Stop);
     drainEvents();
-    std::this_thread::sleep_for(std::chrono::milliseconds(options.realtime ? 20 : 2));
+    std::this_thread::sleep_for(std::chrono::milliseconds(realtime ? 20 : 2));
   }
   loop.join();
   drainEvents();
@@ -195,7 +198,7 @@ RunOutcome runHeadless(const RunOptions& options) {
   s["realtime_factor"] = wall > 0 ? session.time() / wall : 0.0;
   s["control_rate_hz"] = session.rateHz();
   s["ticks"] = session.tickCount();
-  s["realtime"] = options.realtime;
+  s["realtime"] = realtime;
 
   nlohmann::json finalValues = nlohmann::json::object();
   for (std::size_t i = 0; i < nSignals; ++i) {

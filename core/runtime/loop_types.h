@@ -64,7 +64,8 @@ enum class EventCode : std::uint16_t {
                        ///< text = limit name for a limit trip, else the fault name
   WatchdogTrip,        ///< index = 0 missed deadlines (a = consecutive count), 1 stall (a = s)
   StopRequested,       ///< STOP command received
-  SafeStateReached,    ///< Rig::updateSafeStop returned true
+  SafeStateReached,    ///< Rig::updateSafeStop returned true (index 0), or the link was down
+                       ///< longer than the device failsafe (index 1, a = link down, s)
   FaultReset,          ///< Reset accepted (latch cleared)
   CommandRefused,      ///< index = CommandType, text = reason (e.g. "reset while moving")
   Overrun,             ///< a = deadlines skipped this time, b = total overruns so far

@@ -77,6 +77,8 @@ class WireDevice final : public core::Device {
   void describeSignals(core::SignalLayout& layout) const override;
   void fillSignals(double* out) const noexcept override;
   core::DeviceHealth health() const noexcept override;
+  /// The firmware watchdog the protocol requires (URL failsafe_ms, default 100 ms).
+  double failsafeTimeout_s() const noexcept override { return url_.failsafe_s; }
 
   /// Owner thread: link events (connects, errors, refusals) so far.
   std::vector<std::string> events() const;

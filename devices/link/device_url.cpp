@@ -66,6 +66,8 @@ DeviceUrl DeviceUrl::parse(const std::string& url) {
   for (const auto& [key, value] : opts) {
     if (key == "watchdog_ms") {
       u.watchdog_s = number(url, key, value, 1, 600000) * 1e-3;
+    } else if (key == "failsafe_ms") {
+      u.failsafe_s = number(url, key, value, 1, 600000) * 1e-3;
     } else if (key == "stale_ms") {
       u.stale_s = number(url, key, value, 0.1, 600000) * 1e-3;
     } else if (key == "connect_timeout_ms") {

@@ -4,7 +4,8 @@
 //   tcp://HOST:PORT[?opts]
 //   serial:///dev/ttyUSB0[?baud=115200&parity=none|odd|even&stop=1|1.5|2&flow=none|software|hardware&bits=8&opts]
 //
-// Common opts (all optional): watchdog_ms (link lost after this silence; default from the frame
+// Common opts (all optional): failsafe_ms (the device's firmware watchdog, default 100),
+// watchdog_ms (link lost after this silence; default from the frame
 // period, link_watchdog.h), stale_ms (data stale after this age), connect_timeout_ms (activate()
 // gives up after this, default 3000).
 //
@@ -33,6 +34,9 @@ struct DeviceUrl {
   unsigned characterSize = 8;
   double watchdog_s = 0.0;  ///< 0: default from frame period
   double stale_s = 0.0;     ///< 0: default from frame period
+  /// The firmware watchdog the host relies on after a link loss (docs/protocol.md requires
+  /// 100 ms of real firmware; `failsafe_ms=` declares a slower one).
+  double failsafe_s = 0.1;
   double connectTimeout_s = 3.0;
 
   static DeviceUrl parse(const std::string& url);

@@ -19,12 +19,21 @@ function(cmglab_add_qtest name lib)
   else()
     add_test(NAME ${name} COMMAND $<TARGET_FILE:${name}>)
   endif()
+  set(rig_bin "")
+  if(TARGET cmglab-rig)
+    # The emulator as a separate process: the GUI's real TCP link-loss test.
+    set(rig_bin "CMGLAB_RIG_BIN=$<TARGET_FILE:cmglab-rig>")
+    add_dependencies(${name} cmglab-rig)
+  endif()
   set_tests_properties(${name} PROPERTIES LABELS gui TIMEOUT 600
-    ENVIRONMENT "CMGLAB_SCREENSHOT_DIR=${CMGLAB_GUI_ARTIFACTS};QT_QPA_PLATFORM=xcb;CMGLAB_RESOURCES=${PROJECT_SOURCE_DIR}/resources")
+    ENVIRONMENT "CMGLAB_SCREENSHOT_DIR=${CMGLAB_GUI_ARTIFACTS};QT_QPA_PLATFORM=xcb;CMGLAB_RESOURCES=${PROJECT_SOURCE_DIR}/resources;${rig_bin}")
 endfunction()
 
 cmglab_add_qtest(gui_widgets_test cmg_widgets widgets_test.cpp)
 cmglab_add_qtest(gui_main_window_test cmg_gui main_window_test.cpp)
+if(TARGET cmg_devices)
+  target_link_libraries(gui_main_window_test PRIVATE cmg_devices)
+endif()
 # The envelope panel without OpenGL: forced off, and on the offscreen platform (where
 # constructing Q3DScatter would segfault) — it must say why and build nothing 3D.
 add_test(NAME gui_envelope_no_3d COMMAND gui_widgets_test envelopePanelSaysWhyWhenNoOpenGl)

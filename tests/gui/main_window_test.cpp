@@ -7,9 +7,15 @@
 
 #include <cmath>
 
+#include <QApplication>
 #include <QDir>
 #include <QElapsedTimer>
+#include <QFileDialog>
+#include <QMenuBar>
+#include <QProcess>
+#include <QTimer>
 #include <QLabel>
+#include <QLineEdit>
 #include <QDockWidget>
 #include <QFile>
 #include <QGuiApplication>
@@ -23,6 +29,7 @@
 #include <QTreeWidget>
 
 #include "app/gui/main_window.h"
+#include "devices/register_devices.h"
 #include "core/recorder/run_store.h"
 #include "widgets/runs_panel.h"
 #include "app/gui/rig_views.h"
@@ -51,6 +58,33 @@ void screenshot(QWidget* window, const QString& name) {
   QVERIFY(pix.save(dir + "/" + name));
 }
 
+/// Answers the next file dialog that opens (within 10 s) with `path`, as a user does: types the
+/// name into the dialog's file-name field and presses Enter. `seen` is set when it did.
+void answerNextFileDialog(const QString& path, bool* seen) {
+  auto* poll = new QTimer;
+  auto* clock = new QElapsedTimer;
+  clock->start();
+  QObject::connect(poll, &QTimer::timeout, [poll, clock, path, seen] {
+    for (QWidget* w : QApplication::topLevelWidgets()) {
+      auto* dialog = qobject_cast<QFileDialog*>(w);
+      if (!dialog || !dialog->isVisible()) continue;
+      auto* name = dialog->findChild<QLineEdit*>("fileNameEdit");
+      if (!name) continue;
+      *seen = true;
+      name->setFocus();
+      name->setText(path);
+      QTest::keyClick(name, Qt::Key_Return);
+      break;
+    }
+    if (*seen || clock->elapsed() > 10000) {
+      poll->stop();
+      poll->deleteLater();
+      delete clock;
+    }
+  });
+  poll->start(100);
+}
+
 int tabIndex(widgets::PlotTabs* tabs, const QString& title) {
   for (int i = 0; i < tabs->tabs()->count(); ++i)
     if (tabs->tabs()->tabText(i) == title) return i;
@@ -66,6 +100,8 @@ class MainWindowTest : public QObject {
   void stopShortcutLatchesFaultThenDeliberateReset();
   void malformedSequenceIsReportedClearly();
   void disconnectMidRunKeepsWindowAlive();
+  void tcpDeviceLostMidRunEndsInSafeState();
+  void fileMenuExportsCurrentPlot();
   void gyrobikePhasePortrait();
   void picosatEnvelopeHasPoints();
   void cleanupTestCase();
@@ -76,6 +112,9 @@ class MainWindowTest : public QObject {
 };
 
 void MainWindowTest::initTestCase() {
+  devices::registerWireDevices();  // what main() does: tcp:// and serial:// device schemes
+  // Qt's own file dialog (a platform theme may supply a native one the test cannot answer).
+  QCoreApplication::setAttribute(Qt::AA_DontUseNativeDialogs);
   app::GuiOptions options;
   options.rig = "ecp750";
   options.restoreLayout = false;
@@ -214,6 +253,97 @@ void MainWindowTest::disconnectMidRunKeepsWindowAlive() {
   QVERIFY(!run->connected());
 }
 
+void MainWindowTest::tcpDeviceLostMidRunEndsInSafeState() {
+  // A real link: the cmglab-rig emulator as its own process on TCP, killed mid-run (the cable
+  // pulled, the rig's PC crashed). The window must stay responsive and the run must end in the
+  // defined safe state with the link fault latched and said.
+  const QString rigBin = qEnvironmentVariable("CMGLAB_RIG_BIN");
+  if (rigBin.isEmpty()) QSKIP("CMGLAB_RIG_BIN not set (the emulator is not built)");
+  QProcess emulator;
+  emulator.setProgram(rigBin);
+  emulator.setArguments({"--rig", "ecp750"});
+  emulator.start();
+  QVERIFY2(emulator.waitForStarted(5000), qPrintable(emulator.errorString()));
+  QString url;
+  QElapsedTimer wait;
+  wait.start();
+  QByteArray out;
+  while (url.isEmpty() && wait.elapsed() < 10000) {
+    emulator.waitForReadyRead(200);
+    out += emulator.readAllStandardOutput();
+    const int at = out.indexOf("listening on ");
+    const int nl = at >= 0 ? out.indexOf('\n', at) : -1;
+    if (nl > at) url = QString::fromUtf8(out.mid(at + 13, nl - at - 13)).trimmed();
+  }
+  QVERIFY2(url.startsWith("tcp://127.0.0.1:"), out.constData());
+
+  auto* run = w_->run();
+  run->setRealtime(false);  // the GUI must pace a real device on the wall clock anyway
+  // 300 ms link watchdog: far below the time the test waits, above a loaded machine's stalls.
+  QCOMPARE(w_->openRig("ecp750", url + "?watchdog_ms=300"), QString());
+  QVERIFY(run->connected());
+  QTRY_VERIFY(w_->sequencePanel()->startButton()->isEnabled());
+  QTest::mouseClick(w_->sequencePanel()->startButton(), Qt::LeftButton);
+  QTRY_VERIFY_WITH_TIMEOUT(run->state() == core::LoopState::Running && run->runTime() > 1.0, 20000);
+  // Wall-clock pacing: one simulated second took about one second, not a few milliseconds.
+  QVERIFY(run->timing().period_s > 0.0);
+  QVERIFY(w_->statusPanel()->text().contains("link up"));
+
+  emulator.kill();
+  QVERIFY(emulator.waitForFinished(5000));
+  // The window keeps handling events while the loop detects the loss and stops safely.
+  int ticks = 0;
+  QTimer heartbeat;
+  connect(&heartbeat, &QTimer::timeout, [&ticks] { ++ticks; });
+  heartbeat.start(20);
+  QTRY_VERIFY_WITH_TIMEOUT(run->faultLatched(), 10000);
+  QTRY_VERIFY_WITH_TIMEOUT(run->state() == core::LoopState::Faulted || run->runEnded(), 10000);
+  QVERIFY2(run->faultText().contains("link", Qt::CaseInsensitive), qPrintable(run->faultText()));
+  QVERIFY(w_->stopPanel()->faultText().contains("FAULT LATCHED"));
+  QVERIFY(w_->eventLog()->contains("link"));
+  QVERIFY(ticks > 5);
+  QVERIFY(!w_->sequencePanel()->startButton()->isEnabled() || run->runEnded());
+  screenshot(w_.get(), "ecp750-link-lost.png");
+  // Back to the twin: the window recovers without a restart.
+  QCOMPARE(run->connectDevice("sim"), QString());
+  QVERIFY(run->connected());
+}
+
+void MainWindowTest::fileMenuExportsCurrentPlot() {
+  auto* run = w_->run();
+  run->setRealtime(false);
+  QCOMPARE(w_->openRig("ecp750"), QString());
+  QCOMPARE(run->start(), QString());
+  QTRY_VERIFY_WITH_TIMEOUT(run->runTime() > 2.0 || run->runEnded(), 30000);
+  run->poll();
+  w_->plots()->tabs()->setCurrentIndex(tabIndex(w_->plots(), app::kBaseSpaceTab));
+  w_->plots()->refresh();
+  QTemporaryDir dir;
+  // The user's path: File → Export current plot…, a file name typed into the dialog.
+  QAction* action = w_->menuBar()->findChild<QAction*>("exportPlotAction");
+  if (!action) action = w_->findChild<QAction*>("exportPlotAction");
+  QVERIFY(action);
+  const QString png = dir.filePath("base-space.png");
+  bool dialogSeen = false;
+  answerNextFileDialog(png, &dialogSeen);
+  action->trigger();
+  QVERIFY(dialogSeen);
+  QVERIFY(QFileInfo(png).size() > 1000);
+  // CSV of the visible range from a strip-chart tab.
+  w_->plots()->tabs()->setCurrentIndex(0);
+  w_->plots()->refresh();
+  dialogSeen = false;
+  answerNextFileDialog(dir.filePath("angles.csv"), &dialogSeen);
+  action->trigger();
+  QVERIFY(dialogSeen);
+  QFile first(dir.filePath("angles-1.csv"));  // a tab of three charts: one file per chart
+  QVERIFY(first.open(QIODevice::ReadOnly));
+  QVERIFY(first.readLine().startsWith("t"));
+  QVERIFY(first.readAll().count('\n') > 10);
+  if (!run->runEnded()) run->abort();
+  QTRY_VERIFY_WITH_TIMEOUT(run->runEnded(), 20000);
+}
+
 void MainWindowTest::gyrobikePhasePortrait() {
   auto* run = w_->run();
   QCOMPARE(w_->openRig("gyrobike"), QString());
@@ -246,8 +376,14 @@ void MainWindowTest::gyrobikePhasePortrait() {
 void MainWindowTest::picosatEnvelopeHasPoints() {
   auto* run = w_->run();
   QCOMPARE(w_->openRig("picosat"), QString());
-  QVERIFY(w_->envelopeDock()->isVisible());
+  // The 3D view is a tab of the central plot area (room to read it), not a squeezed dock.
+  const int envTab = tabIndex(w_->plots(), QObject::tr(app::kEnvelopeTab));
+  QVERIFY(envTab >= 0);
   widgets::EnvelopePanel* env = w_->envelopePanel();
+  QCOMPARE(w_->plots()->tabs()->widget(envTab), static_cast<QWidget*>(env));
+  w_->plots()->tabs()->setCurrentIndex(envTab);
+  QTRY_VERIFY(env->isVisible());
+  QVERIFY(env->width() >= 400 && env->height() >= 300);
   QVERIFY(env->surfacePointCount() > 1000);
   QVERIFY2(env->threeDAvailable(), qPrintable(env->reason()));
   QTRY_VERIFY(env->view() != nullptr);
@@ -259,15 +395,24 @@ void MainWindowTest::picosatEnvelopeHasPoints() {
   QTRY_VERIFY_WITH_TIMEOUT(run->runTime() > 3.0 || run->runEnded(), 60000);
   QTRY_VERIFY_WITH_TIMEOUT(env->view()->trailPointCount() > 0, 5000);
   QVERIFY(env->numbersText().contains("singularity measure"));
+  screenshot(w_.get(), "picosat-envelope.png");
   // β changes → surfaces recomputed.
   const QString before = env->findChild<QLabel*>("envelopeCaption")->text();
   if (!run->runEnded()) run->abort();
   QTRY_VERIFY_WITH_TIMEOUT(run->runEnded(), 20000);
   QCOMPARE(w_->parameterPanel()->editParameter("cmg.beta_deg", "60"), QString());
   QTRY_VERIFY(env->findChild<QLabel*>("envelopeCaption")->text() != before);
-  w_->plots()->tabs()->setCurrentIndex(2);
+  // Another rig takes the tab away without destroying the panel; picosat brings it back.
+  QCOMPARE(w_->openRig("ecp750"), QString());
+  QCOMPARE(tabIndex(w_->plots(), QObject::tr(app::kEnvelopeTab)), -1);
+  QVERIFY(!env->isVisible());
+  QCOMPARE(w_->openRig("picosat"), QString());
+  QVERIFY(tabIndex(w_->plots(), QObject::tr(app::kEnvelopeTab)) >= 0);
+  const int momentumTab = tabIndex(w_->plots(), QObject::tr("Momentum && singularity"));
+  QVERIFY(momentumTab >= 0);
+  w_->plots()->tabs()->setCurrentIndex(momentumTab);
   w_->plots()->refresh();
-  screenshot(w_.get(), "picosat-envelope.png");
+  screenshot(w_.get(), "picosat-momentum.png");
 }
 
 void MainWindowTest::cleanupTestCase() { w_.reset(); }

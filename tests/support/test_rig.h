@@ -69,8 +69,13 @@ class TestSimDevice : public core::Device {
   }
   void deactivate() noexcept override { active_ = false; }
   core::ReadStatus read(double, double* sensors) noexcept override {
-    sensors[0] = x_;
-    sensors[1] = v_;
+    // A lost link delivers nothing new: the host keeps the last good values.
+    if (!lost_) {
+      seenX_ = x_;
+      seenV_ = v_;
+    }
+    sensors[0] = seenX_;
+    sensors[1] = seenV_;
     return lost_ ? core::ReadStatus::Lost : core::ReadStatus::Ok;
   }
   void write(double, const double* actuators) noexcept override { u_ = actuators[0]; }
@@ -87,12 +92,15 @@ class TestSimDevice : public core::Device {
   }
   void fillSignals(double* out) const noexcept override { out[0] = 0.5 * mass_ * v_ * v_; }
 
+  double failsafeTimeout_s() const noexcept override { return failsafe_s_; }
+
   bool lost_ = false;  ///< test hook: report ReadStatus::Lost
+  double failsafe_s_ = 0.0;  ///< test hook: the device's own failsafe (0: none)
   double lastCommand() const { return u_; }
 
  private:
   std::size_t massIndex_ = 0;
-  double mass_ = 1.0, x0_ = 0, v0_ = 0, x_ = 0, v_ = 0, u_ = 0;
+  double mass_ = 1.0, x0_ = 0, v0_ = 0, x_ = 0, v_ = 0, u_ = 0, seenX_ = 0, seenV_ = 0;
   bool active_ = false;
 };
 

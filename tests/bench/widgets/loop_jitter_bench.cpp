@@ -2,9 +2,11 @@
 // ECP 750 at 1 kHz in real time. Each benchmark runs the loop for CMGLAB_JITTER_SECONDS (default
 // 10 s) of wall time and reports the loop's own TimingSnapshot (p50 / p99 / max wake-up lateness
 // against the absolute deadline, compute time) as counters.
-//   BM_JitterHeadless: ControlSession + ControlLoop only (what `cmglab run --realtime` does).
+//   BM_JitterHeadless: ControlSession + ControlLoop only (what `cmglab run --realtime` does,
+//                      SCHED_FIFO 50 when the process may ask for it).
 //   BM_JitterGuiPlotting: the full MainWindow, a run started, the frame timer draining telemetry
-//                         and replotting the visible tab at 50 Hz.
+//                         and replotting the visible tab at 50 Hz; the control thread asks for
+//                         SCHED_FIFO 50 like the headless run (GuiOptions::rtPriority).
 // Needs a display for the GUI case (run under xvfb-run -a).
 
 #include <QApplication>
@@ -43,6 +45,7 @@ void BM_JitterHeadless(benchmark::State& state) {
     cmg::core::SteadyClock clock;
     cmg::core::ControlLoopConfig config;
     config.realtime = true;
+    config.rtPriority = 50;  // what `cmglab run --realtime` asks for (and the GUI, see below)
     config.endOnSequenceEnd = false;
     config.maxDuration_s = seconds();
     cmg::core::ControlLoop loop(session, clock, config);
@@ -50,6 +53,7 @@ void BM_JitterHeadless(benchmark::State& state) {
     loop.join();
     session.deactivate();
     report(state, loop.timing());
+    state.SetLabel(loop.scheduling());
   }
 }
 
@@ -74,6 +78,7 @@ void BM_JitterGuiPlotting(benchmark::State& state) {
       last = window.run()->timing();
     }
     report(state, last);
+    state.SetLabel(window.run()->scheduling().toStdString());
     state.counters["plot_frames_dropped"] = static_cast<double>(window.run()->framesDropped());
     window.run()->abort();
   }

@@ -210,6 +210,43 @@ TEST(runtime_ControlLoop, LinkLossTripsTheSamePath) {
   EXPECT_EQ(f.session->fault(), FaultCode::LinkLost);
 }
 
+TEST(runtime_ControlLoop, LinkLostWhileMovingWaitsForTheLinkWithoutADeviceFailsafe) {
+  // Moving when the link goes: the last good reading says "moving" forever, so the controlled
+  // stop is never seen to finish. Without a device failsafe the loop must keep stopping (it
+  // cannot claim a safe state it has not seen) ...
+  LoopFixture f(LoopFixture::defaultConfig(), 0.5);
+  f.iterate(3);
+  f.device->lost_ = true;
+  f.iterate(2000);
+  EXPECT_EQ(f.loop->state(), LoopState::Stopping);
+  EXPECT_EQ(f.find(EventCode::SafeStateReached), nullptr);
+  // ... and the link returning lets it observe the stop.
+  f.device->lost_ = false;
+  f.iterate(2000);
+  EXPECT_EQ(f.loop->state(), LoopState::Faulted);
+  const Event* safe = f.find(EventCode::SafeStateReached);
+  ASSERT_NE(safe, nullptr);
+  EXPECT_EQ(safe->index, 0u);  // observed
+}
+
+TEST(runtime_ControlLoop, LinkLostWhileMovingIsSafeOnceTheDeviceFailsafeHasActed) {
+  LoopFixture f(LoopFixture::defaultConfig(), 0.5);
+  f.device->failsafe_s_ = 0.1;  // firmware watchdog: motors off 100 ms after the last command
+  f.iterate(3);
+  f.device->lost_ = true;
+  f.iterate(50);  // 50 ms: the firmware may still be driving
+  EXPECT_EQ(f.loop->state(), LoopState::Stopping);
+  f.iterate(100);
+  EXPECT_EQ(f.loop->state(), LoopState::Faulted);
+  EXPECT_EQ(f.session->fault(), FaultCode::LinkLost);
+  const Event* safe = f.find(EventCode::SafeStateReached);
+  ASSERT_NE(safe, nullptr);
+  EXPECT_EQ(safe->index, 1u);  // assumed from the device's failsafe, not observed
+  EXPECT_GE(safe->a, 0.1 - 1e-9);
+  EXPECT_LT(safe->a, 0.1 + 2e-3);
+  // Reset is possible from there (a deliberate act), like any other safe state.
+}
+
 TEST(runtime_ControlLoop, WatchdogTripsOnTooManyMissedDeadlines) {
   LoopFixture f;
   f.iterate(5);
