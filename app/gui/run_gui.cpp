@@ -3,10 +3,14 @@
 #include <QApplication>
 
 #include "app/gui/main_window.h"
+#include "core/runtime/realtime_process.h"
 
 namespace cmg::app {
 
 int runGui(int argc, char** argv, const GuiOptions& options) {
+  // Before any Qt allocation: the GUI thread's per-frame buffers must not map and unmap memory
+  // under the control thread (core/runtime/realtime_process.h).
+  core::prepareProcessForRealtime();
   QApplication app(argc, argv);
   QCoreApplication::setOrganizationName(QStringLiteral("cmglab"));
   QCoreApplication::setApplicationName(QStringLiteral("cmglab"));

@@ -8,6 +8,7 @@ target_sources(cmg_core PRIVATE
   deadline_scheduler.cpp
   loop_clock.cpp
   loop_types.cpp
+  realtime_process.cpp
   safety_supervisor.cpp
   timing_stats.cpp
 )

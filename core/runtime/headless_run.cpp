@@ -16,6 +16,7 @@
 #include "core/recorder/run_export.h"
 #include "core/recorder/run_store.h"
 #include "core/runtime/control_loop.h"
+#include "core/runtime/realtime_process.h"
 #include "core/runtime/control_session.h"
 #include "core/runtime/loop_clock.h"
 #include "core/sequence/sequence.h"
@@ -116,6 +117,7 @@ RunOutcome runHeadless(const RunOptions& options) {
   // as-fast-as-possible loop would flood it with commands. --realtime only matters for the twin.
   const bool realtime = options.realtime || !session.device().isSimulated();
   config.realtime = realtime;
+  if (realtime) prepareProcessForRealtime();  // the collector and recorder allocate beside the loop
   config.autoStart = true;
   config.endOnSequenceEnd = true;
   config.minDuration_s = std::isfinite(options.duration_s) ? options.duration_s : 0.0;

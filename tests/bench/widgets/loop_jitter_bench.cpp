@@ -20,6 +20,7 @@
 #include "core/rigs/rig_catalog.h"
 #include "core/runtime/control_loop.h"
 #include "core/runtime/control_session.h"
+#include "core/runtime/realtime_process.h"
 
 namespace {
 
@@ -90,6 +91,8 @@ BENCHMARK(BM_JitterGuiPlotting)->Iterations(1)->Unit(benchmark::kSecond);
 }  // namespace
 
 int main(int argc, char** argv) {
+  // As runGui() does (and `cmglab run --realtime`), for both cases alike.
+  cmg::core::prepareProcessForRealtime();
   QApplication app(argc, argv);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
