@@ -253,6 +253,33 @@ TEST_P(DevicesCliRunOtherRigs, MainSequenceOverTcpPassesItsChecks) {
 
 INSTANTIATE_TEST_SUITE_P(Rigs, DevicesCliRunOtherRigs,
                          ::testing::Values(std::make_pair("gyrobike", "recovery.json"),
-                                           std::make_pair("picosat", "yaw-slew-30.json")));
+                                           std::make_pair("picosat", "yaw-slew-30.json"),
+                                           // the identification step test, on a real link
+                                           std::make_pair("picosat", "gimbal-step-test.json")));
+
+TEST(DevicesCliRun, EmulatorKilledMidRunEndsInTheSafeStateWithoutHanging) {
+  // The rig's computer dies for good (no reconnect ever succeeds): the run cannot observe the
+  // controlled stop, so it ends on the device's failsafe (its firmware watchdog, 100 ms) with
+  // the link fault, exit status 1, instead of stopping forever.
+  Emulator emu("ecp750", {}, "killed");
+  ASSERT_FALSE(emu.url.empty()) << emu.stdoutText;
+  std::thread killer([&emu] {
+    std::this_thread::sleep_for(std::chrono::seconds(2));
+    ::kill(emu.child.pid, SIGKILL);
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = runCmglab("ecp750", emu.url + "?watchdog_ms=300",
+                           sequenceFile("ecp750", "single-loop.json"), "killed");
+  killer.join();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(r.exitCode, 1) << r.output;
+  EXPECT_LT(wall, 60.0) << "the run must end soon after the loss";  // the sequence alone is ~60 s
+  EXPECT_EQ(r.summary.value("fault", std::string()), "link_lost") << r.output;
+  EXPECT_EQ(r.summary.value("status", std::string()), "aborted") << r.summary.dump(1);
+  bool assumed = false;
+  for (const auto& e : r.summary["events"])
+    assumed |= e.value("type", "") == "safe_state_reached" && e.value("by", "") == "device_failsafe";
+  EXPECT_TRUE(assumed) << r.summary["events"].dump(1);
+}
 
 }  // namespace
