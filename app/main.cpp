@@ -61,6 +61,13 @@ int main(int argc, char** argv) {
       "gui", "Open the GUI (the default when cmglab is started without a sub-command)");
   gui->add_option("--rig", guiRig, "Rig to open")->capture_default_str();
   gui->add_option("--device", guiDevice, "Device URL")->capture_default_str();
+  std::string guiSequence;
+  gui->add_option("--sequence", guiSequence, "Sequence file to open (default: the rig's single-loop preset)");
+  int guiRtPriority = 50;
+  gui->add_option("--rt-priority", guiRtPriority,
+                  "SCHED_FIFO priority tried for the control thread (0: none)")
+      ->check(CLI::Range(0, 99))
+      ->capture_default_str();
 
   try {
     app.parse(argc, argv);
@@ -96,6 +103,8 @@ int main(int argc, char** argv) {
     cmg::app::GuiOptions options;
     options.rig = guiRig;
     options.device = guiDevice;
+    options.sequence = guiSequence;
+    options.rtPriority = guiRtPriority;
     return cmg::app::runGui(argc, argv, options);
 #else
     std::cerr << "cmglab: this build has no GUI (configure with -DCMGLAB_BUILD_GUI=ON).\n"

@@ -26,6 +26,10 @@ EnvelopePanel::EnvelopePanel(QWidget* parent) : QWidget(parent) {
   numbers_ = new QLabel(tr("H: —"), this);
   numbers_->setObjectName("envelopeNumbers");
   numbers_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  // Wrapping labels: a long single line would set the whole plot area's minimum width and
+  // squeeze the docks beside it.
+  numbers_->setWordWrap(true);
+  caption_->setWordWrap(true);
   auto* holder = new QWidget(this);
   stack_ = new QStackedLayout(holder);
   stack_->addWidget(offLabel_);
@@ -65,7 +69,7 @@ void EnvelopePanel::setMomentum(const QVector3D& h, const std::vector<QVector3D>
   h_ = h;
   trail_ = trail;
   auto num = [](double v) { return std::isfinite(v) ? QString::number(v, 'g', 4) : QStringLiteral("—"); };
-  numbers_->setText(tr("H = (%1, %2, %3) N·m·s   |H| = %4 N·m·s   singularity measure m = %5   "
+  numbers_->setText(tr("H = (%1, %2, %3) N·m·s   |H| = %4 N·m·s\nsingularity measure m = %5   "
                        "distance to nearest singular surface = %6 N·m·s")
                         .arg(num(h.x()), num(h.y()), num(h.z()), num(h.length()), num(measure), num(distance)));
   if (view_) view_->setMomentum(h_, trail_);

@@ -375,6 +375,7 @@ void MainWindowTest::gyrobikePhasePortrait() {
 
 void MainWindowTest::picosatEnvelopeHasPoints() {
   auto* run = w_->run();
+  run->setRealtime(true);  // the screenshots show the slew under way, as a user sees it
   QCOMPARE(w_->openRig("picosat"), QString());
   // The 3D view is a tab of the central plot area (room to read it), not a squeezed dock.
   const int envTab = tabIndex(w_->plots(), QObject::tr(app::kEnvelopeTab));
@@ -396,6 +397,11 @@ void MainWindowTest::picosatEnvelopeHasPoints() {
   QTRY_VERIFY_WITH_TIMEOUT(env->view()->trailPointCount() > 0, 5000);
   QVERIFY(env->numbersText().contains("singularity measure"));
   screenshot(w_.get(), "picosat-envelope.png");
+  const int momentumTab = tabIndex(w_->plots(), QObject::tr("Momentum && singularity"));
+  QVERIFY(momentumTab >= 0);
+  w_->plots()->tabs()->setCurrentIndex(momentumTab);
+  w_->plots()->refresh();
+  screenshot(w_.get(), "picosat-momentum.png");
   // β changes → surfaces recomputed.
   const QString before = env->findChild<QLabel*>("envelopeCaption")->text();
   if (!run->runEnded()) run->abort();
@@ -408,11 +414,6 @@ void MainWindowTest::picosatEnvelopeHasPoints() {
   QVERIFY(!env->isVisible());
   QCOMPARE(w_->openRig("picosat"), QString());
   QVERIFY(tabIndex(w_->plots(), QObject::tr(app::kEnvelopeTab)) >= 0);
-  const int momentumTab = tabIndex(w_->plots(), QObject::tr("Momentum && singularity"));
-  QVERIFY(momentumTab >= 0);
-  w_->plots()->tabs()->setCurrentIndex(momentumTab);
-  w_->plots()->refresh();
-  screenshot(w_.get(), "picosat-momentum.png");
 }
 
 void MainWindowTest::cleanupTestCase() { w_.reset(); }
