@@ -204,6 +204,16 @@ void SequencePanel::resetProgress() {
   updateProgress();
 }
 
+void SequencePanel::markChecksNotJudged(const QString& why) {
+  for (int r = 0; r < checks_->rowCount(); ++r) {
+    QTableWidgetItem* result = checks_->item(r, 3);
+    if (!result || result->text() != tr("pending")) continue;
+    result->setText(tr("not judged"));
+    result->setToolTip(why);
+    result->setBackground(QColor(235, 235, 235));
+  }
+}
+
 void SequencePanel::setCurrentStep(int step, int iteration) {
   current_ = step;
   QTreeWidgetItemIterator it(steps_);

@@ -41,6 +41,9 @@ class SequencePanel : public QWidget {
   void setCheckResult(int check, bool pass, double value);
   /// Clears step statuses and check results (a new run).
   void resetProgress();
+  /// The run stopped before its sequence ended (STOP, fault, abort): checks still pending are
+  /// shown as not judged, with `why`, instead of waiting for a result that will not come.
+  void markChecksNotJudged(const QString& why);
 
   QString currentFile() const { return file_; }
   int currentStep() const { return current_; }

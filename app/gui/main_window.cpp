@@ -152,7 +152,10 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
     if (!error.isEmpty()) showError(tr("Export failed"), error);
     else log_->append(-1, widgets::EventLog::Level::Info, tr("exported %1").arg(path));
   });
-  connect(stop_, &widgets::StopPanel::resetRequested, this, [this] { run_->reset(); });
+  connect(stop_, &widgets::StopPanel::resetRequested, this, [this] {
+    // Re-armed: the next Start runs the sequence afresh, so its steps and checks start over.
+    if (run_->reset().isEmpty()) sequence_->resetProgress();
+  });
 
   resize(1400, 900);
   // First-use proportions (a saved layout replaces them): the sequence panel wide enough for its
@@ -316,6 +319,9 @@ void MainWindow::onStatus() {
                    live && st == core::LoopState::Faulted);
   QString text = tr("%1 — %2").arg(run_->stateName(), run_->connected() ? run_->deviceUrl() : tr("not connected"));
   sequence_->setRunState(armed, running, paused, text);
+  if (run_->faultLatched() || st == core::LoopState::Aborted)
+    sequence_->markChecksNotJudged(tr("the run stopped before the sequence ended (%1)")
+                                       .arg(run_->faultLatched() ? run_->faultText() : run_->stateName()));
   params_->setRunning(running || paused);
   connect_->setText(run_->connected() ? tr("Disconnect") : tr("Connect"));
   if (run_->runEnded()) refreshRuns();

@@ -206,6 +206,10 @@ void MainWindowTest::stopShortcutLatchesFaultThenDeliberateReset() {
   QTest::qWait(300);
   QVERIFY(run->state() == core::LoopState::Faulted);
   QVERIFY(!w_->sequencePanel()->startButton()->isEnabled());
+  // The acceptance checks do not wait for a result that will not come.
+  QTableWidget* checks = w_->sequencePanel()->checkTable();
+  QVERIFY(checks->rowCount() > 0);
+  for (int r = 0; r < checks->rowCount(); ++r) QCOMPARE(checks->item(r, 3)->text(), QString("not judged"));
   screenshot(w_.get(), "ecp750-stopped.png");
   QVERIFY(w_->stopPanel()->resetButton()->isEnabled());
   w_->stopPanel()->setConfirmReset(false);
