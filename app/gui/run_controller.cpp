@@ -112,7 +112,14 @@ QString RunController::arm() {
     config.endOnSequenceEnd = true;  // the checks are judged when the sequence ends
     config.endWhenSafe = false;      // a trip stays Faulted (latched) until Reset
     auto loop = std::make_unique<core::ControlLoop>(*session, clock_, config);
-    consumer_ = &loop->addConsumer("gui", kGuiFrameCapacity);
+    // Real time: the GUI's queue may drop (it never holds up the loop). As fast as possible: it
+    // is lossless, so that the plots show the whole run rather than the frames that happened to
+    // fit (the loop then waits for the 50 Hz drain, at most ~400 k frames/s: still hundreds of
+    // times real time).
+    core::ConsumerOptions guiOptions;
+    guiOptions.frameCapacity = kGuiFrameCapacity;
+    guiOptions.lossless = !config.realtime;
+    consumer_ = &loop->addConsumer("gui", guiOptions);
     // The recorder's queue: 8 s of frames, lossless (never drops in an as-fast-as-possible run).
     core::ConsumerOptions recordOptions;
     recordOptions.frameCapacity = static_cast<std::size_t>(8.0 * session->rateHz()) + 1024;

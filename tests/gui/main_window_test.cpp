@@ -149,8 +149,11 @@ void MainWindowTest::ecpSingleLoopRunsToCompletion() {
   QTest::qWait(100);
   QVERIFY(run->state() == core::LoopState::Finished);
   QVERIFY(w_->eventLog()->contains("run ended: Finished"));
-  // The plots received data.
+  // The plots received data: every frame of the as-fast-as-possible run (the GUI's queue is
+  // lossless when not real time), so the plots show how the run really ended.
   QVERIFY(run->buffer()->size() > 1000);
+  QCOMPARE(run->framesDropped(), std::uint64_t{0});
+  QCOMPARE(run->buffer()->size(), static_cast<std::size_t>(std::llround(run->runTime() * 1000.0)));  // one frame a tick
   w_->plots()->tabs()->setCurrentIndex(0);
   w_->plots()->refresh();
   std::size_t drawn = 0;
