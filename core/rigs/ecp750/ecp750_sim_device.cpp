@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "core/common/errors.h"
@@ -83,26 +84,25 @@ void Ecp750SimDevice::checkBand() const {
 }
 
 void Ecp750SimDevice::setInitial(std::string_view signal, double value) {
+  // In state order (Ecp750State): the table index is the state index.
   static const char* const names[6] = {"q1", "q2", "q4", "w1", "w2", "w4"};
-  for (int i = 0; i < 6; ++i) {
-    if (signal == names[i]) {
-      if (!std::isfinite(value)) {
-        throw InputError("ecp750 sim: initial " + std::string(signal) + " = " +
-                         std::to_string(value) + " is not a finite number");
-      }
-      initial_[i] = value;
-      return;
-    }
+  const std::optional<std::size_t> i = indexOfName(names, signal);
+  if (!i) {
+    throw InputError("ecp750 sim: cannot set initial '" + std::string(signal) +
+                     "' (settable: q1 q2 q4 w1 w2 w4)");
   }
-  throw InputError("ecp750 sim: cannot set initial '" + std::string(signal) +
-                   "' (settable: q1 q2 q4 w1 w2 w4)");
+  if (!std::isfinite(value)) {
+    throw InputError("ecp750 sim: initial " + std::string(signal) + " = " +
+                     std::to_string(value) + " is not a finite number");
+  }
+  initial_[*i] = value;
 }
 
 void Ecp750SimDevice::activate() {
   x_ = initial_;
   t_ = 0.0;
   T1_ = T2_ = 0.0;
-  ticks_ = 0;
+  resetTicks();
   const double q[3] = {x_[kQ1], x_[kQ2], x_[kQ4]};
   const double w[3] = {x_[kW1], x_[kW2], x_[kW4]};
   const double counts[3] = {counts1_ * gear1_, counts2_, counts4_};
@@ -145,7 +145,7 @@ ReadStatus Ecp750SimDevice::read(double /*t*/, double* sensors) noexcept {
   sensors[3] = wMeas_[0];
   sensors[4] = wMeas_[1];
   sensors[5] = wMeas_[2];
-  ++ticks_;
+  countTick();
   return ReadStatus::Ok;
 }
 
@@ -193,12 +193,6 @@ void Ecp750SimDevice::fillSignals(double* out) const noexcept {
   out[2] = T1_;
   out[3] = T2_;
   out[4] = x_[kQ4];
-}
-
-DeviceHealth Ecp750SimDevice::health() const noexcept {
-  DeviceHealth h;
-  h.framesReceived = ticks_;
-  return h;
 }
 
 }  // namespace cmg::core::ecp750

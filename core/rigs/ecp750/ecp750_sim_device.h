@@ -26,18 +26,15 @@
 
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
 
-#include "core/rig/device.h"
+#include "core/rig/sim_device_base.h"
 #include "core/rigs/ecp750/ecp750_model.h"
 #include "core/rigs/ecp750/param_binding.h"
 
 namespace cmg::core::ecp750 {
 
-class Ecp750SimDevice final : public Device {
+class Ecp750SimDevice final : public SimDeviceBase {
  public:
   Ecp750SimDevice() = default;
-
-  std::string url() const override { return "sim"; }
-  bool isSimulated() const override { return true; }
 
   /// Reads plant.*, sensor.* parameters. Throws ConfigError when the inertias make the mass
   /// matrix singular or the friction band is not resolved by the sub-step
@@ -45,9 +42,9 @@ class Ecp750SimDevice final : public Device {
   void configure(const ParameterRegistry& params, double controlPeriod_s) override;
   /// q1 q2 q4 (rad), w1 w2 w4 (rad/s). Throws InputError for any other name or a non-finite value.
   void setInitial(std::string_view signal, double value) override;
-  /// Resets the plant to the initial state and the held torques to zero.
+  /// Resets the plant to the initial state, the held torques to zero and the tick count
+  /// (health().framesReceived) to zero.
   void activate() override;
-  void deactivate() noexcept override {}
 
   ReadStatus read(double t, double* sensors) noexcept override;
   void write(double t, const double* actuators) noexcept override;
@@ -56,7 +53,6 @@ class Ecp750SimDevice final : public Device {
 
   void describeSignals(SignalLayout& layout) const override;
   void fillSignals(double* out) const noexcept override;
-  DeviceHealth health() const noexcept override;
 
   /// Exact plant state (tests, benchmarks).
   const Ecp750State& state() const { return x_; }
@@ -84,7 +80,6 @@ class Ecp750SimDevice final : public Device {
   Ecp750State x_{};
   double t_ = 0.0;
   double T1_ = 0.0, T2_ = 0.0;
-  std::uint64_t ticks_ = 0;
   // Measurement model state (quantised angles and filtered rates).
   std::array<double, 3> qMeas_{}, qMeasPrev_{}, wMeas_{};
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
 
@@ -43,21 +44,15 @@ void GyrobikeSimDevice::setInitial(std::string_view signal, double value) {
     throw InputError("gyrobike sim: initial value of '" + std::string(signal) +
                      "' is not finite");
   }
-  if (signal == "phi") {
-    initial_[kPhi] = value;
-  } else if (signal == "phi_dot") {
-    initial_[kPhiDot] = value;
-  } else if (signal == "alpha") {
-    initial_[kAlpha] = value;
-  } else if (signal == "alpha_dot") {
-    initial_[kAlphaDot] = value;
-  } else if (signal == "Omega") {
-    initial_[kOmega] = value;
-    omegaInitialSet_ = true;
-  } else {
+  static const char* const names[5] = {"phi", "phi_dot", "alpha", "alpha_dot", "Omega"};
+  static const std::size_t stateOf[5] = {kPhi, kPhiDot, kAlpha, kAlphaDot, kOmega};
+  const std::optional<std::size_t> i = indexOfName(names, signal);
+  if (!i) {
     throw InputError("gyrobike sim: cannot set initial '" + std::string(signal) +
                      "' (known: phi phi_dot alpha alpha_dot Omega)");
   }
+  initial_[stateOf[*i]] = value;
+  if (stateOf[*i] == kOmega) omegaInitialSet_ = true;
 }
 
 void GyrobikeSimDevice::activate() {
@@ -75,13 +70,13 @@ void GyrobikeSimDevice::activate() {
   gimbalNoise_ = 0.0;
   rng_.seed(static_cast<std::uint64_t>(p_.noise_seed));
   normal_.reset();
-  ticks_ = 0;
+  resetTicks();
 }
 
 double GyrobikeSimDevice::gaussian() noexcept { return normal_(rng_); }
 
 ReadStatus GyrobikeSimDevice::read(double t, double* sensors) noexcept {
-  ++ticks_;
+  countTick();
   lastRead_ = t;
   double phiNoise = 0.0;
   double rateNoise = 0.0;
@@ -221,12 +216,6 @@ void GyrobikeSimDevice::fillSignals(double* out) const noexcept {
   out[10] = GyrobikeModel::kineticEnergy(p_, s) + GyrobikeModel::potentialEnergy(p_, s);
   out[11] = GyrobikeModel::rollMomentum(p_, s);
   out[12] = latched_ ? 1.0 : 0.0;
-}
-
-DeviceHealth GyrobikeSimDevice::health() const noexcept {
-  DeviceHealth h;
-  h.framesReceived = ticks_;
-  return h;
 }
 
 }  // namespace cmg::core::gyrobike

@@ -33,7 +33,7 @@
 #include <random>
 #include <string>
 
-#include "core/rig/device.h"
+#include "core/rig/sim_device_base.h"
 #include "core/rigs/gyrobike/gyrobike_model.h"
 #include "core/rigs/gyrobike/gyrobike_params.h"
 
@@ -52,17 +52,16 @@ struct DriveForces {
   double beta_ddot = 0.0;    ///< rad/s^2
 };
 
-class GyrobikeSimDevice final : public Device {
+class GyrobikeSimDevice final : public SimDeviceBase {
  public:
   GyrobikeSimDevice();
 
-  std::string url() const override { return "sim"; }
-  bool isSimulated() const override { return true; }
   void configure(const ParameterRegistry& params, double controlPeriod_s) override;
   /// Names: phi, phi_dot, alpha, alpha_dot, Omega (SI). Throws InputError otherwise.
   void setInitial(std::string_view signal, double value) override;
+  /// Restarts the plant from the initial state (cradle latched, wheel at plant.wheel_speed unless
+  /// Omega was set), reseeds the noise and restarts the tick count (health().framesReceived).
   void activate() override;
-  void deactivate() noexcept override {}
 
   ReadStatus read(double t, double* sensors) noexcept override;
   void write(double t, const double* actuators) noexcept override;
@@ -70,7 +69,6 @@ class GyrobikeSimDevice final : public Device {
   void onParameter(std::size_t index, double value) noexcept override;
   void describeSignals(SignalLayout& layout) const override;
   void fillSignals(double* out) const noexcept override;
-  DeviceHealth health() const noexcept override;
 
   // ---- for tests and benchmarks (owner or control thread) ----
   const SimState& state() const { return x_; }
@@ -99,7 +97,6 @@ class GyrobikeSimDevice final : public Device {
   double gimbalNoise_ = 0.0;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
-  std::uint64_t ticks_ = 0;
 };
 
 }  // namespace cmg::core::gyrobike

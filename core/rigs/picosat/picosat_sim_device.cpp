@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
@@ -20,10 +21,10 @@ using State = PicosatPlant::State;
 using Stepper = boost::numeric::odeint::runge_kutta4<State>;
 
 constexpr std::size_t kSensors = 18;
-const char* kSensorNames[kSensors] = {"q0", "q1", "q2", "q3", "wx", "wy", "wz",
-                                      "delta1", "delta2", "delta3", "delta4",
-                                      "delta_dot1", "delta_dot2", "delta_dot3", "delta_dot4",
-                                      "ambs1", "ambs2", "ambs3"};
+const char* const kSensorNames[kSensors] = {"q0", "q1", "q2", "q3", "wx", "wy", "wz",
+                                            "delta1", "delta2", "delta3", "delta4",
+                                            "delta_dot1", "delta_dot2", "delta_dot3", "delta_dot4",
+                                            "ambs1", "ambs2", "ambs3"};
 // State index of each sensor channel.
 const std::size_t kSensorState[kSensors] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14,
                                             PicosatPlant::kAmbs, PicosatPlant::kAmbs + 1,
@@ -86,7 +87,7 @@ void PicosatSimDevice::configure(const ParameterRegistry& params, double control
   initial_ = plant_.restState(Vector4::Zero());
   x_ = initial_;
   t_ = 0.0;
-  health_ = DeviceHealth{};
+  resetTicks();
   configured_ = true;
 }
 
@@ -95,21 +96,20 @@ void PicosatSimDevice::setInitial(std::string_view signal, double value) {
   if (!std::isfinite(value)) {
     throw InputError("initial value of " + std::string(signal) + " is not a finite number");
   }
-  for (std::size_t i = 0; i < kSensors; ++i) {
-    if (signal == kSensorNames[i]) {
-      if (i >= 15 && std::fabs(value) > halfStroke_) {
-        throw InputError("initial value of " + std::string(signal) + " = " +
-                         std::to_string(value) + " m is outside the stroke (|s| <= " +
-                         std::to_string(halfStroke_) + " m, ambs.stroke_m / 2)");
-      }
-      initial_[kSensorState[i]] = value;
-      if (i >= 7 && i < 11 && servo_) {
-        servo_->initialInternal(i - 7, value,
-                                &initial_[PicosatPlant::kServo +
-                                          (i - 7) * GimbalServo::kMaxInternalStates]);
-      }
-      return;
+  if (const std::optional<std::size_t> sensor = indexOfName(kSensorNames, signal)) {
+    const std::size_t i = *sensor;
+    if (i >= 15 && std::fabs(value) > halfStroke_) {
+      throw InputError("initial value of " + std::string(signal) + " = " +
+                       std::to_string(value) + " m is outside the stroke (|s| <= " +
+                       std::to_string(halfStroke_) + " m, ambs.stroke_m / 2)");
     }
+    initial_[kSensorState[i]] = value;
+    if (i >= 7 && i < 11 && servo_) {
+      servo_->initialInternal(i - 7, value,
+                              &initial_[PicosatPlant::kServo +
+                                        (i - 7) * GimbalServo::kMaxInternalStates]);
+    }
+    return;
   }
   if (signal == "yaw" || signal == "pitch" || signal == "roll") {
     Eigen::Quaterniond q(initial_[0], initial_[1], initial_[2], initial_[3]);
@@ -153,7 +153,7 @@ ReadStatus PicosatSimDevice::read(double /*t*/, double* sensors) noexcept {
       sensors[i] = std::floor(sensors[i] / encoderAngle_ + 1e-9) * encoderAngle_;
     }
   }
-  ++health_.framesReceived;
+  countTick();
   return ReadStatus::Ok;
 }
 

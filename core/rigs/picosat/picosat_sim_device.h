@@ -25,32 +25,30 @@
 
 #include <memory>
 
-#include "core/rig/device.h"
+#include "core/rig/sim_device_base.h"
 #include "core/rigs/picosat/picosat_params.h"
 #include "core/rigs/picosat/picosat_plant.h"
 
 namespace cmg::core::picosat {
 
-class PicosatSimDevice final : public Device {
+class PicosatSimDevice final : public SimDeviceBase {
  public:
   PicosatSimDevice();
   ~PicosatSimDevice() override;
 
   static DeviceLayout layout();
 
-  std::string url() const override { return "sim"; }
-  bool isSimulated() const override { return true; }
+  /// Builds the plant and its gimbal servo (plant.gimbal_model) from `params`, resets the initial
+  /// state to rest and restarts the tick count (health().framesReceived; activate() keeps it).
   void configure(const ParameterRegistry& params, double controlPeriod_s) override;
   void setInitial(std::string_view signal, double value) override;
   void activate() override;
-  void deactivate() noexcept override {}
   ReadStatus read(double t, double* sensors) noexcept override;
   void write(double t, const double* actuators) noexcept override;
   void advance(double dt) noexcept override;
   void onParameter(std::size_t index, double value) noexcept override;
   void describeSignals(SignalLayout& layout) const override;
   void fillSignals(double* out) const noexcept override;
-  DeviceHealth health() const noexcept override { return health_; }
 
   /// The plant and its state (tests and benchmarks).
   const PicosatPlant& plant() const { return plant_; }
@@ -68,7 +66,6 @@ class PicosatSimDevice final : public Device {
   double maxStep_ = 1e-3;
   double halfStroke_ = 0.05;   // m
   double encoderAngle_ = 0.0;  // rad per gimbal count (motor model), 0: not quantised
-  DeviceHealth health_;
   bool configured_ = false;
 };
 
