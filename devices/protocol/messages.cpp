@@ -1,117 +1,185 @@
 #include "devices/protocol/messages.h"
 
+#include <string>
+#include <type_traits>
+
 #include "devices/protocol/byte_io.h"
 #include "devices/protocol/frame.h"
 
 namespace cmg::devices {
+namespace {
+
+// Each message states its fields once, in wire order, as a generic `fields(message, field)`
+// that calls field(member) per member. The same list drives encoding (FieldWriter over a const
+// message) and decoding (FieldReader over a mutable one), so the two cannot drift apart. A
+// member's C++ type picks its wire type: uint8/16/32 -> u8/u16/u32, double -> f64, std::string
+// -> short string, an enum -> its underlying integer.
+
+template <class T>
+inline constexpr bool kNoWireType = false;
+
+class FieldWriter {
+ public:
+  explicit FieldWriter(ByteWriter& w) noexcept : w_(w) {}
+  template <class T>
+  void operator()(const T& v) noexcept {
+    if constexpr (std::is_enum_v<T>) {
+      (*this)(static_cast<std::underlying_type_t<T>>(v));
+    } else if constexpr (std::is_same_v<T, std::uint8_t>) {
+      w_.u8(v);
+    } else if constexpr (std::is_same_v<T, std::uint16_t>) {
+      w_.u16(v);
+    } else if constexpr (std::is_same_v<T, std::uint32_t>) {
+      w_.u32(v);
+    } else if constexpr (std::is_same_v<T, double>) {
+      w_.f64(v);
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      w_.str(v);
+    } else {
+      static_assert(kNoWireType<T>, "message field type has no wire encoding");
+    }
+  }
+
+ private:
+  ByteWriter& w_;
+};
+
+class FieldReader {
+ public:
+  explicit FieldReader(ByteReader& r) noexcept : r_(r) {}
+  /// Allocates for std::string fields only.
+  template <class T>
+  void operator()(T& v) noexcept(!std::is_same_v<T, std::string>) {
+    if constexpr (std::is_enum_v<T>) {
+      std::underlying_type_t<T> raw{};
+      (*this)(raw);
+      v = static_cast<T>(raw);
+    } else if constexpr (std::is_same_v<T, std::uint8_t>) {
+      v = r_.u8();
+    } else if constexpr (std::is_same_v<T, std::uint16_t>) {
+      v = r_.u16();
+    } else if constexpr (std::is_same_v<T, std::uint32_t>) {
+      v = r_.u32();
+    } else if constexpr (std::is_same_v<T, double>) {
+      v = r_.f64();
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      v = r_.str();
+    } else {
+      static_assert(kNoWireType<T>, "message field type has no wire encoding");
+    }
+  }
+
+ private:
+  ByteReader& r_;
+};
+
+/// Size written, or 0 when the payload did not fit in `cap`.
+template <class Msg, class Fields>
+std::size_t encodeFields(const Msg& m, std::uint8_t* out, std::size_t cap, Fields fields) noexcept {
+  ByteWriter w(out, cap);
+  fields(m, FieldWriter(w));
+  return w.ok() ? w.size() : 0;
+}
+
+/// False for a malformed payload: too short, a truncated string, or bytes left over.
+template <class Msg, class Fields>
+bool decodeFields(const std::uint8_t* p, std::size_t n, Msg& m, Fields fields) {
+  ByteReader r(p, n);
+  fields(m, FieldReader(r));
+  return r.ok() && r.atEnd();
+}
+
+// ---- the field lists (docs/protocol.md, "Messages") ----
+
+const auto helloFields = [](auto& m, auto&& field) {
+  field(m.schemaHash);
+  field(m.hostTime_us);
+  field(m.framePeriod_us);
+  field(m.resetPlant);
+  field(m.rig);
+};
+
+const auto helloAckFields = [](auto& m, auto&& field) {
+  field(m.schemaHash);
+  field(m.echoHostTime_us);
+  field(m.deviceTime_us);
+  field(m.framePeriod_us);
+  field(m.flags);
+  field(m.telemetryFields);
+  field(m.commandFields);
+  field(m.rig);
+  field(m.firmware);
+};
+
+const auto rejectFields = [](auto& m, auto&& field) {
+  field(m.code);
+  field(m.deviceSchemaHash);
+  field(m.reason);
+};
+
+const auto startFields = [](auto& m, auto&& field) { field(m.resetPlant); };
+
+const auto setInitialFields = [](auto& m, auto&& field) {
+  field(m.requestId);
+  field(m.value);
+  field(m.signal);
+};
+
+const auto setInitialAckFields = [](auto& m, auto&& field) {
+  field(m.requestId);
+  field(m.accepted);
+  field(m.reason);
+};
+
+}  // namespace
 
 std::size_t encodeHello(const HelloMsg& m, std::uint8_t* out, std::size_t cap) noexcept {
-  ByteWriter w(out, cap);
-  w.u32(m.schemaHash);
-  w.u32(m.hostTime_us);
-  w.u32(m.framePeriod_us);
-  w.u8(m.resetPlant);
-  w.str(m.rig);
-  return w.ok() ? w.size() : 0;
+  return encodeFields(m, out, cap, helloFields);
 }
 
 bool decodeHello(const std::uint8_t* p, std::size_t n, HelloMsg& m) {
-  ByteReader r(p, n);
-  m.schemaHash = r.u32();
-  m.hostTime_us = r.u32();
-  m.framePeriod_us = r.u32();
-  m.resetPlant = r.u8();
-  m.rig = r.str();
-  return r.ok() && r.atEnd();
+  return decodeFields(p, n, m, helloFields);
 }
 
 std::size_t encodeHelloAck(const HelloAckMsg& m, std::uint8_t* out, std::size_t cap) noexcept {
-  ByteWriter w(out, cap);
-  w.u32(m.schemaHash);
-  w.u32(m.echoHostTime_us);
-  w.u32(m.deviceTime_us);
-  w.u32(m.framePeriod_us);
-  w.u8(m.flags);
-  w.u8(m.telemetryFields);
-  w.u8(m.commandFields);
-  w.str(m.rig);
-  w.str(m.firmware);
-  return w.ok() ? w.size() : 0;
+  return encodeFields(m, out, cap, helloAckFields);
 }
 
 bool decodeHelloAck(const std::uint8_t* p, std::size_t n, HelloAckMsg& m) {
-  ByteReader r(p, n);
-  m.schemaHash = r.u32();
-  m.echoHostTime_us = r.u32();
-  m.deviceTime_us = r.u32();
-  m.framePeriod_us = r.u32();
-  m.flags = r.u8();
-  m.telemetryFields = r.u8();
-  m.commandFields = r.u8();
-  m.rig = r.str();
-  m.firmware = r.str();
-  return r.ok() && r.atEnd();
+  return decodeFields(p, n, m, helloAckFields);
 }
 
 std::size_t encodeReject(const RejectMsg& m, std::uint8_t* out, std::size_t cap) noexcept {
-  ByteWriter w(out, cap);
-  w.u8(static_cast<std::uint8_t>(m.code));
-  w.u32(m.deviceSchemaHash);
-  w.str(m.reason);
-  return w.ok() ? w.size() : 0;
+  return encodeFields(m, out, cap, rejectFields);
 }
 
 bool decodeReject(const std::uint8_t* p, std::size_t n, RejectMsg& m) {
-  ByteReader r(p, n);
-  m.code = static_cast<RejectCode>(r.u8());
-  m.deviceSchemaHash = r.u32();
-  m.reason = r.str();
-  return r.ok() && r.atEnd();
+  return decodeFields(p, n, m, rejectFields);
 }
 
 std::size_t encodeStart(const StartMsg& m, std::uint8_t* out, std::size_t cap) noexcept {
-  ByteWriter w(out, cap);
-  w.u8(m.resetPlant);
-  return w.ok() ? w.size() : 0;
+  return encodeFields(m, out, cap, startFields);
 }
 
 bool decodeStart(const std::uint8_t* p, std::size_t n, StartMsg& m) noexcept {
-  ByteReader r(p, n);
-  m.resetPlant = r.u8();
-  return r.ok() && r.atEnd();
+  return decodeFields(p, n, m, startFields);
 }
 
 std::size_t encodeSetInitial(const SetInitialMsg& m, std::uint8_t* out, std::size_t cap) noexcept {
-  ByteWriter w(out, cap);
-  w.u16(m.requestId);
-  w.f64(m.value);
-  w.str(m.signal);
-  return w.ok() ? w.size() : 0;
+  return encodeFields(m, out, cap, setInitialFields);
 }
 
 bool decodeSetInitial(const std::uint8_t* p, std::size_t n, SetInitialMsg& m) {
-  ByteReader r(p, n);
-  m.requestId = r.u16();
-  m.value = r.f64();
-  m.signal = r.str();
-  return r.ok() && r.atEnd();
+  return decodeFields(p, n, m, setInitialFields);
 }
 
 std::size_t encodeSetInitialAck(const SetInitialAckMsg& m, std::uint8_t* out,
                                 std::size_t cap) noexcept {
-  ByteWriter w(out, cap);
-  w.u16(m.requestId);
-  w.u8(m.accepted);
-  w.str(m.reason);
-  return w.ok() ? w.size() : 0;
+  return encodeFields(m, out, cap, setInitialAckFields);
 }
 
 bool decodeSetInitialAck(const std::uint8_t* p, std::size_t n, SetInitialAckMsg& m) {
-  ByteReader r(p, n);
-  m.requestId = r.u16();
-  m.accepted = r.u8();
-  m.reason = r.str();
-  return r.ok() && r.atEnd();
+  return decodeFields(p, n, m, setInitialAckFields);
 }
 
 std::string messageTypeName(std::uint8_t type) {
