@@ -4,6 +4,7 @@
 
 #include "core/common/errors.h"
 #include "core/ident/step_metrics.h"
+#include "core/ident/step_response_support.h"
 
 namespace cmg::core {
 
@@ -38,19 +39,10 @@ BroidaFit broidaFit(const StepData& data) {
 
 StepData simulateFopdtStep(const FopdtModel& model, double t0, double dt, std::size_t n,
                            double du, double y0) {
-  StepData d;
-  d.source = "simulated FOPDT";
-  d.t.resize(n);
-  d.u.resize(n);
-  d.y.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    // Integer-based time so that t = 0 is hit exactly and the step lands on a sample.
-    const double t = t0 + static_cast<double>(k) * dt;
-    d.t[k] = t;
-    d.u[k] = t >= -1e-12 * dt ? du : 0.0;
-    d.y[k] = y0 + (t >= 0.0 ? model.stepResponse(t, du) : 0.0);
-  }
-  return d;
+  return detail::simulateStepTest("simulated FOPDT", t0, dt, n, du, y0,
+                                  [&model](double t, double step) {
+                                    return model.stepResponse(t, step);
+                                  });
 }
 
 }  // namespace cmg::core

@@ -7,6 +7,7 @@
 #include "core/common/errors.h"
 #include "core/ident/fopdt_fit.h"
 #include "core/ident/levenberg_marquardt.h"
+#include "core/ident/step_response_support.h"
 
 namespace cmg::core {
 
@@ -35,10 +36,11 @@ StepData differentiate(const StepData& p, std::size_t w) {
 
 IntegratingFit identifyIntegrating(const StepData& data) {
   const StepInfo info = locateStep(data);
-  const double du = info.du();
-  const std::size_t first = info.index;
-  const std::size_t n = data.size() - first;
-  const double horizon = data.t.back() - info.tStep;
+  const detail::PostStepSamples samples = detail::postStepSamples(data, info);
+  const double du = samples.du;
+  const std::size_t first = samples.first;
+  const std::size_t n = samples.count;
+  const double horizon = samples.horizon;
   if (n < 8) throw InputError(data.source + ": too few samples after the step");
 
   // Late-ramp asymptote: a least-squares line through the last 30 % of the samples.
@@ -74,27 +76,18 @@ IntegratingFit identifyIntegrating(const StepData& data) {
   }
 
   const double tMin = 1e-9 * horizon;
-  auto model = [&](const Eigen::Vector3d& p, std::size_t k, double* r, Eigen::Vector3d* row) {
-    const double Kv = p[0], T = p[1], L = p[2];
-    const double s = data.t[first + k] - info.tStep - L;
-    const double y = data.y[first + k] - info.y0;
-    if (s <= 0.0) {
-      *r = y;
-      row->setZero();
-      return;
-    }
-    const double e = std::exp(-s / T);
-    const double f = s - T * (1.0 - e);
-    *r = y - Kv * du * f;
-    (*row)[0] = -du * f;
-    (*row)[1] = -Kv * du * (-1.0 + e + (s / T) * e);
-    (*row)[2] = Kv * du * (1.0 - e);
-  };
-  auto project = [&](Eigen::Vector3d p) {
-    p[1] = std::max(p[1], tMin);
-    p[2] = std::clamp(p[2], 0.0, horizon);
-    return p;
-  };
+  auto model = detail::delayedStepResidual(
+      data, info,
+      [du](const Eigen::Vector3d& p, double s, double y, double* r, Eigen::Vector3d* row) {
+        const double Kv = p[0], T = p[1];
+        const double e = std::exp(-s / T);
+        const double f = s - T * (1.0 - e);
+        *r = y - Kv * du * f;
+        (*row)[0] = -du * f;
+        (*row)[1] = -Kv * du * (-1.0 + e + (s / T) * e);
+        (*row)[2] = Kv * du * (1.0 - e);
+      });
+  auto project = detail::lagAndDelayBounds(tMin, horizon);
   double best = std::numeric_limits<double>::infinity();
   for (const auto& s : starts) {
     const auto r = detail::levenbergMarquardt3(s, n, model, project);
@@ -127,18 +120,10 @@ PositionPiGains simcPositionPi(const IntegratingModel& m, double tauC) {
 
 StepData simulateIntegratingStep(const IntegratingModel& model, double t0, double dt,
                                  std::size_t n, double du, double y0) {
-  StepData d;
-  d.source = "simulated integrating plant";
-  d.t.resize(n);
-  d.u.resize(n);
-  d.y.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const double t = t0 + static_cast<double>(k) * dt;
-    d.t[k] = t;
-    d.u[k] = t >= -1e-12 * dt ? du : 0.0;
-    d.y[k] = y0 + (t >= 0.0 ? model.stepResponse(t, du) : 0.0);
-  }
-  return d;
+  return detail::simulateStepTest("simulated integrating plant", t0, dt, n, du, y0,
+                                  [&model](double t, double step) {
+                                    return model.stepResponse(t, step);
+                                  });
 }
 
 }  // namespace cmg::core
