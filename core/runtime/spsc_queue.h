@@ -20,19 +20,17 @@
 //  - each side reads its own index relaxed (nobody else writes it) and keeps a private cache of
 //    the other side's index, refreshed (acquire) only when the ring looks full/empty, so the
 //    common case touches no shared cache line.
+// The indices and these orderings live in SpscRingIndices (spsc_ring_indices.h), which
+// FrameQueue shares; this class owns the slots.
 
-#include <atomic>
 #include <cstddef>
-#include <cstdint>
 #include <memory>
-#include <new>
 #include <stdexcept>
 #include <type_traits>
 
-namespace cmg::core {
+#include "core/runtime/spsc_ring_indices.h"
 
-/// Cache-line size used to keep producer and consumer state apart (false sharing).
-inline constexpr std::size_t kCacheLine = 64;
+namespace cmg::core {
 
 template <typename T>
 class SpscQueue {
@@ -42,48 +40,30 @@ class SpscQueue {
  public:
   /// Holds at least `capacity` elements (rounded up to a power of two). Allocates; owner thread.
   /// Throws std::invalid_argument for capacity 0 or absurdly large.
-  explicit SpscQueue(std::size_t capacity) {
-    if (capacity == 0 || capacity > (std::size_t{1} << 40))
-      throw std::invalid_argument("SpscQueue: capacity must be in 1..2^40");
-    std::size_t cap = 1;
-    while (cap < capacity) cap <<= 1;
-    capacity_ = cap;
-    mask_ = cap - 1;
-    slots_ = std::make_unique<T[]>(cap);
-  }
+  explicit SpscQueue(std::size_t capacity)
+      : ring_(checkedCapacity(capacity)), slots_(std::make_unique<T[]>(ring_.capacity())) {}
   SpscQueue(const SpscQueue&) = delete;
   SpscQueue& operator=(const SpscQueue&) = delete;
 
   /// Producer only. Copies `value` into the ring; false (and nothing written) when full.
   bool tryPush(const T& value) noexcept {
-    const std::uint64_t tail = tail_.load(std::memory_order_relaxed);  // own index
-    if (tail - headCache_ >= capacity_) {
-      // acquire: pairs with the consumer's release in pop(); the slot is free to overwrite.
-      headCache_ = head_.load(std::memory_order_acquire);
-      if (tail - headCache_ >= capacity_) return false;
-    }
-    slots_[tail & mask_] = value;
-    // release: publishes the slot write above to the consumer's acquire load of tail_.
-    tail_.store(tail + 1, std::memory_order_release);
+    std::size_t slot = 0;
+    if (!ring_.claimWrite(slot)) return false;  // acquire of head_ when the ring looked full
+    slots_[slot] = value;
+    ring_.publishWrite();  // release of tail_: the slot write above is visible to the consumer
     return true;
   }
 
   /// Consumer only. Pointer to the oldest element, or nullptr when empty. Valid until pop().
   const T* front() noexcept {
-    const std::uint64_t head = head_.load(std::memory_order_relaxed);  // own index
-    if (head == tailCache_) {
-      // acquire: pairs with the producer's release in tryPush(); the slot contents are visible.
-      tailCache_ = tail_.load(std::memory_order_acquire);
-      if (head == tailCache_) return nullptr;
-    }
-    return &slots_[head & mask_];
+    std::size_t slot = 0;
+    if (!ring_.claimRead(slot)) return nullptr;  // acquire of tail_: the slot contents are visible
+    return &slots_[slot];
   }
 
   /// Consumer only. Drops the element front() returned. Precondition: front() != nullptr.
   void pop() noexcept {
-    const std::uint64_t head = head_.load(std::memory_order_relaxed);
-    // release: our reads of the slot happen-before the producer reuses it.
-    head_.store(head + 1, std::memory_order_release);
+    ring_.releaseRead();  // release of head_: our reads of the slot happen-before its reuse
   }
 
   /// Consumer only. Copies the oldest element into `out` and removes it; false when empty.
@@ -96,25 +76,19 @@ class SpscQueue {
   }
 
   /// Elements currently queued (exact from either side when the other is quiescent).
-  std::size_t size() const noexcept {
-    const std::uint64_t head = head_.load(std::memory_order_acquire);
-    const std::uint64_t tail = tail_.load(std::memory_order_acquire);
-    return tail >= head ? static_cast<std::size_t>(tail - head) : 0;
-  }
+  std::size_t size() const noexcept { return ring_.size(); }
   bool empty() const noexcept { return size() == 0; }
-  std::size_t capacity() const noexcept { return capacity_; }
+  std::size_t capacity() const noexcept { return ring_.capacity(); }
 
  private:
-  std::size_t capacity_ = 0;
-  std::size_t mask_ = 0;
+  static std::size_t checkedCapacity(std::size_t capacity) {
+    if (capacity == 0 || capacity > (std::size_t{1} << 40))
+      throw std::invalid_argument("SpscQueue: capacity must be in 1..2^40");
+    return capacity;
+  }
+
+  SpscRingIndices ring_;  // declared before slots_: its capacity sizes them
   std::unique_ptr<T[]> slots_;
-  // Producer-owned line: its index and its cache of the consumer's index.
-  alignas(kCacheLine) std::atomic<std::uint64_t> tail_{0};
-  std::uint64_t headCache_ = 0;
-  // Consumer-owned line.
-  alignas(kCacheLine) std::atomic<std::uint64_t> head_{0};
-  std::uint64_t tailCache_ = 0;
-  char pad_[kCacheLine - sizeof(std::uint64_t)] = {};
 };
 
 }  // namespace cmg::core
