@@ -253,11 +253,18 @@ void ControlSession::tick() noexcept {
   if (safety_.latched()) {
     // Same tick as the trip: the actuators written below are already the safe-stop commands.
     bool safe = rig_->updateSafeStop(in, actuators_.data(), sig);
+    if (in.status == ReadStatus::Lost) {
+      // No fresh measurement: a closed-loop stop computed from the last good (stale) reading
+      // could push the rig anywhere if the commands still get through (a one-way loss). Motors
+      // off instead — the same thing the device's firmware watchdog does when they do not.
+      for (double& a : actuators_) a = 0.0;
+    }
     // With the link down the rig can be neither commanded nor observed, so the controlled stop
-    // can never be seen to finish. The device's own failsafe (its firmware watchdog) stops the
-    // actuators once it has heard no command for failsafeTimeout_s; its clock started before our
-    // Lost did (the last command that reached it is older than the last telemetry we got), so
-    // counting from our first Lost tick is conservative. The event says the state is assumed.
+    // can never be seen to finish. Either our zero commands reach the device, or its own failsafe
+    // (firmware watchdog) zeroes the actuators once it has heard no command for
+    // failsafeTimeout_s, counted at most from our first Lost tick (the commands we sent up to
+    // then may have reached it). After that time the actuators are off either way; the event
+    // says the state is assumed, not observed.
     bool byFailsafe = false;
     const double failsafe = device_->failsafeTimeout_s();
     if (!safe && failsafe > 0.0 && lostTicks_ > 0 &&

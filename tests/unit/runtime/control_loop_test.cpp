@@ -220,6 +220,8 @@ TEST(runtime_ControlLoop, LinkLostWhileMovingWaitsForTheLinkWithoutADeviceFailsa
   f.iterate(2000);
   EXPECT_EQ(f.loop->state(), LoopState::Stopping);
   EXPECT_EQ(f.find(EventCode::SafeStateReached), nullptr);
+  // Motors off meanwhile: the rig's stop law on the stale "moving" reading would brake forever.
+  EXPECT_EQ(f.device->lastCommand(), 0.0);
   // ... and the link returning lets it observe the stop.
   f.device->lost_ = false;
   f.iterate(2000);
