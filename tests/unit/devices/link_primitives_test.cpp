@@ -31,17 +31,19 @@ struct Block {
 
 TEST(DevicesTripleBuffer, ConcurrentValuesAreNeverTornAndNeverGoBack) {
   TripleBuffer<Block> b;
-  std::atomic<bool> done{false};
+  constexpr std::uint64_t kLast = 200000;
   std::thread writer([&] {
-    for (std::uint64_t i = 1; i <= 200000; ++i) {
+    for (std::uint64_t i = 1; i <= kLast; ++i) {
       Block& s = b.writeSlot();
       for (auto& x : s.v) x = i;
       b.publish();
     }
-    done = true;
   });
+  // Read until the last value arrives (it always does: the newest value is never lost). Not
+  // "until the writer is done": on a loaded machine the writer can finish before this thread
+  // runs at all, and the loop would then check nothing.
   std::uint64_t last = 0, seen = 0;
-  while (!done.load()) {
+  while (last < kLast) {
     if (!b.fetch()) continue;
     const Block& s = b.readSlot();
     for (auto x : s.v) ASSERT_EQ(x, s.v[0]) << "torn read";
@@ -50,8 +52,8 @@ TEST(DevicesTripleBuffer, ConcurrentValuesAreNeverTornAndNeverGoBack) {
     ++seen;
   }
   writer.join();
-  b.fetch();
-  EXPECT_EQ(b.readSlot().v[0], 200000u);
+  EXPECT_FALSE(b.fetch()) << "nothing newer than the last value";
+  EXPECT_EQ(b.readSlot().v[0], kLast);
   EXPECT_GT(seen, 0u);
 }
 
