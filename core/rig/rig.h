@@ -87,6 +87,15 @@ class Rig {
   /// as the rig defines). Called every tick after a STOP or a trip; fills signals like update().
   /// Returns true once the safe state is reached.
   virtual bool updateSafeStop(const TickInput& in, double* actuators, double* signals) noexcept = 0;
+  /// The commands sent while the device reads Lost, applied to what updateSafeStop() just wrote:
+  /// with no fresh measurement a closed-loop stop computed from stale readings is not trusted.
+  /// Default: every actuator 0, the "motors off" a firmware watchdog also applies. A rig whose
+  /// actuators include position set-points that must stay put (the picosat's AMBS masses)
+  /// overrides it to leave those alone. Control thread: no allocation, no throw.
+  virtual void linkLostCommands(double* actuators) const noexcept {
+    const std::size_t n = deviceLayout().actuators.size();
+    for (std::size_t i = 0; i < n; ++i) actuators[i] = 0.0;
+  }
 };
 
 }  // namespace cmg::core

@@ -256,8 +256,9 @@ void ControlSession::tick() noexcept {
     if (in.status == ReadStatus::Lost) {
       // No fresh measurement: a closed-loop stop computed from the last good (stale) reading
       // could push the rig anywhere if the commands still get through (a one-way loss). Motors
-      // off instead — the same thing the device's firmware watchdog does when they do not.
-      for (double& a : actuators_) a = 0.0;
+      // off instead (Rig::linkLostCommands) — what the device's firmware watchdog does when they
+      // do not get through.
+      rig_->linkLostCommands(actuators_.data());
     }
     // With the link down the rig can be neither commanded nor observed, so the controlled stop
     // can never be seen to finish. Either our zero commands reach the device, or its own failsafe

@@ -17,8 +17,8 @@
 // Safety: a STOP request, a rig limit (|signal| > parameter), a sequence step limit, a lost link
 // or a non-finite actuator command latches a fault and switches to the rig's controlled stop in
 // the same tick; nothing resumes until resetFault() is called explicitly (and only once the safe
-// state is reached). While the device reads Lost the commands are zero (motors off: a stop
-// computed from stale readings is not trusted), and once it has read Lost for the device's
+// state is reached). While the device reads Lost the commands are the rig's linkLostCommands()
+// (motors off: a stop computed from stale readings is not trusted), and once it has read Lost for the device's
 // failsafeTimeout_s the safe state is taken as reached, unobserved (SafeStateReached a = 1).
 //
 // Thread: construct, configure(), setInitial(), loadSequence(), activate() on the owner thread.

@@ -271,6 +271,10 @@ void PicosatRig::update(const TickInput& in, double* actuators, double* signals)
   fillSignals(m, actuators, signals);
 }
 
+void PicosatRig::linkLostCommands(double* actuators) const noexcept {
+  for (std::size_t i = 0; i < kActuatorMass; ++i) actuators[i] = 0.0;
+}
+
 bool PicosatRig::updateSafeStop(const TickInput& in, double* actuators, double* signals) noexcept {
   const Measured m = measure(in.sensors);
   const double step = stopDecel_ * in.dt;

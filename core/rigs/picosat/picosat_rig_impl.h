@@ -43,6 +43,9 @@ class PicosatRig final : public Rig {
   void enterMode(std::size_t mode, const double* setpoints, const double* sensors) noexcept override;
   void update(const TickInput& in, double* actuators, double* signals) noexcept override;
   bool updateSafeStop(const TickInput& in, double* actuators, double* signals) noexcept override;
+  /// Gimbal rates to zero; the AMBS mass set-points stay where updateSafeStop() held them (a
+  /// zero would send the masses to their nominal points, moving the centre of mass).
+  void linkLostCommands(double* actuators) const noexcept override;
 
   /// The envelope sampled at configure (cmg.beta_deg, cmg.h, envelope.resolution).
   const Envelope& envelope() const { return envelope_; }

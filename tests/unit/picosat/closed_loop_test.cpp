@@ -173,6 +173,26 @@ TEST(PicosatClosedLoop, LiveLawChangeAndSafeStop) {
   }
 }
 
+TEST(PicosatClosedLoop, LinkLostCommandsStopTheGimbalsAndHoldTheMasses) {
+  Harness h;
+  h.params.setFromText("bench.mode", "free");
+  h.start({{"ambs1", 0.002}, {"ambs2", -0.001}, {"ambs3", 0.0005}});
+  h.mode("slew", {0.0, 0.0, 40 * kDeg});
+  h.run(0.2);
+  // The stop law on the last reading, then the lost-link override: gimbal rates off, the mass
+  // set-points at the held positions (not 0, which would move the masses to nominal).
+  TickInput in{h.tick, h.t, h.dt, h.sensors.data(), ReadStatus::Lost};
+  h.rig->updateSafeStop(in, h.actuators.data(), h.signals.data());
+  const std::vector<double> held(h.actuators.begin() + 4, h.actuators.end());
+  h.rig->linkLostCommands(h.actuators.data());
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(h.actuators[i], 0.0) << "gimbal " << i;
+  ASSERT_EQ(held.size(), 3u);
+  for (int j = 0; j < 3; ++j) EXPECT_EQ(h.actuators[4 + j], held[j]) << "mass " << j;
+  EXPECT_NEAR(held[0], 0.002, 1e-9);
+  EXPECT_NEAR(held[1], -0.001, 1e-9);
+  EXPECT_NEAR(held[2], 0.0005, 1e-9);
+}
+
 TEST(PicosatClosedLoop, LimitsNameRegistryParameters) {
   Harness h;
   for (const LimitSpec& l : h.rig->limits()) {
