@@ -91,14 +91,16 @@ SequencePanel::SequencePanel(QWidget* parent) : QWidget(parent) {
   buttons->addWidget(abort_);
   auto* box = new QVBoxLayout(this);
   box->setContentsMargins(2, 2, 2, 2);
+  // The run controls right under the picker: on a small screen the dock scrolls, and Start must
+  // never be the part scrolled out of sight. The long description goes last.
   box->addLayout(top);
   box->addWidget(title_);
-  box->addWidget(description_);
-  box->addWidget(steps_, 1);
+  box->addLayout(buttons);
   box->addWidget(progress_);
   box->addWidget(state_);
-  box->addLayout(buttons);
+  box->addWidget(steps_, 1);
   box->addWidget(checks_);
+  box->addWidget(description_);
 
   connect(presets_, qOverload<int>(&QComboBox::activated), this, [this](int i) {
     const QString path = presets_->itemData(i).toString();
@@ -260,8 +262,10 @@ void SequencePanel::setCheckResult(int check, bool pass, double value) {
 }
 
 void SequencePanel::updateProgress() {
-  progress_->setRange(0, std::max(stepCount_, 1));
+  progress_->setRange(0, std::max(stepCount_, 1));  // a 0..0 range would draw a busy bar
   progress_->setValue(std::min(done_, stepCount_));
+  // "%m" is the range's maximum: with no sequence it would claim one step.
+  progress_->setFormat(stepCount_ > 0 ? tr("%v / %m steps") : tr("no steps"));
 }
 
 }  // namespace cmg::widgets

@@ -161,7 +161,15 @@ void RunController::teardown() {
     // from a moving state the loop finishes the controlled stop first.
     loop_->post(core::CommandType::Quit);
     loop_->join();
-    drainEvents();
+    if (recorder_) {
+      drainEvents();
+    } else if (consumer_) {
+      // Armed but never started (re-armed for a new sequence, rig change): its Idle → Finished
+      // is not a run the user made, so the log does not show it ending.
+      core::Event e;
+      while (consumer_->events().tryPop(e)) {
+      }
+    }
     finishRecording();
     loop_.reset();
   }

@@ -13,6 +13,7 @@
 #include <QFileDialog>
 #include <QMenuBar>
 #include <QProcess>
+#include <QProgressBar>
 #include <QTimer>
 #include <QLabel>
 #include <QLineEdit>
@@ -141,6 +142,8 @@ void MainWindowTest::ecpSingleLoopRunsToCompletion() {
   QPushButton* start = w_->sequencePanel()->startButton();
   QTRY_VERIFY(start->isEnabled());
   QVERIFY(!start->isDefault());
+  // Re-arming for the preset is not a run: nothing in the log says a run ended.
+  QVERIFY(!w_->eventLog()->contains("run ended"));
   QTest::mouseClick(start, Qt::LeftButton);
   // A gain changed live goes through the runtime and is stamped into the run log.
   QCOMPARE(w_->parameterPanel()->editParameter("controller.kv", "41"), QString());
@@ -384,6 +387,10 @@ void MainWindowTest::picosatEnvelopeHasPoints() {
   auto* run = w_->run();
   run->setRealtime(true);  // the screenshots show the slew under way, as a user sees it
   QCOMPARE(w_->openRig("picosat"), QString());
+  // No preset is preselected for the picosat: the progress bar must not claim a step.
+  auto* progress = w_->sequencePanel()->findChild<QProgressBar*>("sequenceProgress");
+  QVERIFY(progress);
+  QCOMPARE(progress->text(), QString("no steps"));
   // The 3D view is a tab of the central plot area (room to read it), not a squeezed dock.
   const int envTab = tabIndex(w_->plots(), QObject::tr(app::kEnvelopeTab));
   QVERIFY(envTab >= 0);
@@ -399,6 +406,7 @@ void MainWindowTest::picosatEnvelopeHasPoints() {
   // A preset from the sequence panel's picker: the 30° yaw slew.
   QVERIFY(w_->sequencePanel()->selectPreset("yaw-slew-30.json"));
   QVERIFY(run->sequence() != nullptr);
+  QCOMPARE(progress->text(), QString("0 / 3 steps"));
   QCOMPARE(run->start(), QString());
   QTRY_VERIFY_WITH_TIMEOUT(run->runTime() > 3.0 || run->runEnded(), 60000);
   QTRY_VERIFY_WITH_TIMEOUT(env->view()->trailPointCount() > 0, 5000);
