@@ -8,9 +8,12 @@ add_library(cmg_core STATIC
   rig/device_factory.cpp
 )
 target_include_directories(cmg_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(cmg_core PUBLIC
-  CMGLAB_RESOURCE_DIR="${CMGLAB_RESOURCE_DIR}"
-  CMGLAB_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(cmg_core PUBLIC CMGLAB_VERSION="${PROJECT_VERSION}")
+# The source tree's resources/ is compiled into the one file that looks for it, not into every
+# object: an absolute path on every command line would make each checkout's objects differ (no
+# ccache sharing between worktrees, no reproducible builds).
+set_source_files_properties(common/resource_paths.cpp PROPERTIES
+  COMPILE_DEFINITIONS CMGLAB_RESOURCE_DIR="${CMGLAB_RESOURCE_DIR}")
 target_link_libraries(cmg_core PUBLIC Eigen3::Eigen Boost::boost nlohmann_json::nlohmann_json
                                       Threads::Threads)
 

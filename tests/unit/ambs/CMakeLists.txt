@@ -10,3 +10,4 @@ cmglab_add_gtest(ambs_sizing_test
 cmglab_add_gtest(ambs_balancing_test
   SOURCES ambs_estimation_test.cpp ambs_adaptive_test.cpp
   LIBS cmg_picosat_ambs)
+target_compile_definitions(ambs_sizing_test PRIVATE CMGLAB_RESOURCE_DIR="${CMGLAB_RESOURCE_DIR}")

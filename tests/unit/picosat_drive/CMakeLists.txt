@@ -16,3 +16,4 @@ if(TARGET cmg_rig_picosat)
     SOURCES drive_plant_test.cpp
     LIBS cmg_rig_picosat cmg_picosat_drive)
 endif()
+target_compile_definitions(drive_model_test PRIVATE CMGLAB_RESOURCE_DIR="${CMGLAB_RESOURCE_DIR}")
