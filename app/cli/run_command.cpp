@@ -6,6 +6,8 @@
 #include <iostream>
 
 #include "core/common/errors.h"
+#include "core/recorder/recorder.h"
+#include "core/recorder/run_export.h"
 #include "core/runtime/headless_run.h"
 
 namespace cmg::app {
@@ -47,18 +49,43 @@ void addRunCommand(CLI::App& root, CommandContext& context) {
   cmd->add_option("--stall-timeout", options->stallTimeout_s,
                   "Watchdog: abort when two ticks are further apart than this, s (--realtime)")
       ->capture_default_str();
+  auto recordReserve = std::make_shared<std::string>();
+  auto recordMax = std::make_shared<std::string>();
+  cmd->add_option("--record-reserve", *recordReserve,
+                  "Run log: free space to leave on the runs directory's filesystem, bytes "
+                  "(suffix k, M, G; default min(1G, 5 % of the filesystem)); the recording "
+                  "stops before it");
+  cmd->add_option("--record-max", *recordMax,
+                  "Run log: largest size of one run, bytes (suffix k, M, G; default from the "
+                  "run's length: 2x its frames + 60 s, 8G when open-ended)");
+  cmd->add_option("--on-record-error", options->onRecordError,
+                  "When the run log can no longer be written (disk full, reserve, size cap): "
+                  "stop (fault recording_failed, controlled stop) | continue (unrecorded, with "
+                  "a warning in the summary)")
+      ->capture_default_str();
   cmd->add_option("--summary", *summaryPath, "Write the JSON summary to FILE, or - for stdout");
   cmd->add_flag("--realtime", options->realtime,
                 "Pace the control loop in real time (default: as fast as possible, deterministic)");
-  cmd->callback([options, summaryPath, &context]() {
+  cmd->callback([options, summaryPath, recordReserve, recordMax, &context]() {
+    if (!recordReserve->empty())
+      options->recordReserve_bytes = static_cast<std::int64_t>(
+          core::parseByteSize(*recordReserve, "--record-reserve"));
+    if (!recordMax->empty()) {
+      options->recordMax_bytes = core::parseByteSize(*recordMax, "--record-max");
+      if (options->recordMax_bytes == 0)
+        throw core::InputError("--record-max '" + *recordMax + "': must be more than 0");
+    }
     const core::RunOutcome outcome = core::runHeadless(*options);
     const std::string text = outcome.summary.dump(2);
+    // Every write of the summary is checked (a full disk must not leave JSON cut short with
+    // exit status 0): exit 2 naming the file, after the run line below.
+    std::string summaryError;
     if (*summaryPath == "-") {
       std::cout << text << "\n";
+      std::cout.flush();
+      if (!std::cout) summaryError = "stdout: cannot write the summary";
     } else if (!summaryPath->empty()) {
-      std::ofstream out(*summaryPath);
-      if (!out) throw core::InputError(*summaryPath + ": cannot write summary file");
-      out << text << "\n";
+      summaryError = core::writeTextFile(*summaryPath, text + "\n");
     }
     // One human line on stderr, so that scripts reading stdout JSON are not disturbed.
     std::cerr << "cmglab run: " << outcome.summary["rig"].get<std::string>() << " "
@@ -92,7 +119,12 @@ void addRunCommand(CLI::App& root, CommandContext& context) {
       if (trip.contains("limit")) std::cerr << " (" << trip["limit"].dump() << ")";
       std::cerr << " at t = " << trip["t"].get<double>() << " s\n";
     }
+    for (const auto& w : outcome.summary.value("warnings", nlohmann::json::array()))
+      std::cerr << "cmglab run: warning: " << w.get<std::string>() << "\n";
     context.exitCode = outcome.exitCode;
+    if (!outcome.outputError.empty() || !summaryError.empty()) {
+      throw core::InputError(!summaryError.empty() ? summaryError : outcome.outputError);
+    }
   });
 }
 

@@ -30,31 +30,54 @@ void addRunsDir(CLI::App* cmd, RunsOptions& o) {
 }
 
 void list(const RunsOptions& o) {
-  const auto runs = core::listRuns(o.dir());
+  const core::RunScan scan = core::scanRuns(o.dir());
   if (o.json) {
     nlohmann::json out = nlohmann::json::array();
-    for (const auto& r : runs) out.push_back(core::describeRun(r));
+    for (const auto& r : scan.runs) out.push_back(core::describeRun(r));
+    for (const auto& r : scan.damaged) out.push_back(core::describeDamaged(r));
     std::cout << out.dump(2) << "\n";
     return;
   }
-  if (runs.empty()) {
+  if (scan.runs.empty() && scan.damaged.empty()) {
     std::cout << "no runs in " << o.dir() << "\n";
     return;
   }
   std::printf("%-34s %-9s %-12s %-21s %10s %9s\n", "id", "rig", "status", "start", "frames",
               "length_s");
-  for (const auto& r : runs) {
+  for (const auto& r : scan.runs) {
     const auto d = core::describeRun(r);
     std::printf("%-34s %-9s %-12s %-21s %10llu %9.3f\n", r.id.c_str(),
                 d["rig"].get<std::string>().c_str(), r.status.c_str(),
                 d["start"].get<std::string>().c_str(),
                 static_cast<unsigned long long>(r.frames), d["duration_s"].get<double>());
+    for (const auto& p : r.problems) std::printf("  ! %s\n", p.c_str());
+  }
+  // Damaged runs are listed, never allowed to hide the others: one line each with the reason.
+  for (const auto& r : scan.damaged) {
+    std::printf("%-34s %-9s %-12s\n", r.id.c_str(), "-", "damaged");
+    std::printf("  ! %s\n", r.problem.c_str());
   }
 }
 
-void show(const RunsOptions& o) {
+nlohmann::json damageJson(const core::BlockDamage& d) {
+  return {{"block", d.block},           {"offset", d.offset}, {"bytes", d.bytes},
+          {"first_frame", d.firstFrame}, {"frames", d.frames}, {"what", d.what},
+          {"message", d.describe()}};
+}
+
+// Returns the exit status: 0, or 1 when frames.bin has damaged blocks.
+int show(const RunsOptions& o) {
   const core::RunLog run = core::openRun(core::resolveRun(o.dir(), o.run));
   nlohmann::json d = core::describeRun(run);
+  // Every block's CRC is checked (the whole of frames.bin is read).
+  const core::FrameReadReport check = core::readFrames(run, [](const double*) {});
+  nlohmann::json damaged = nlohmann::json::array();
+  for (const auto& b : check.damaged) damaged.push_back(damageJson(b));
+  d["crc"] = {{"checked", check.checked},
+              {"blocks", run.blocks.size()},
+              {"frames_ok", check.framesRead},
+              {"damaged", damaged}};
+  const int rc = check.ok() ? 0 : 1;
   const nlohmann::json events = core::readEvents(run);
   d["events"] = events.size();
   d["parameters"] = run.meta.value("parameters", nlohmann::json::object());
@@ -78,7 +101,7 @@ void show(const RunsOptions& o) {
   }
   if (o.json) {
     std::cout << d.dump(2) << "\n";
-    return;
+    return rc;
   }
   std::cout << "run      " << run.id << "\n"
             << "dir      " << run.dir << "\n"
@@ -95,22 +118,47 @@ void show(const RunsOptions& o) {
             << "events   " << events.size() << ", parameter changes " << changes.size()
             << ", faults " << faults.size() << "\n"
             << "version  " << d["cmglab_version"].get<std::string>() << "\n";
+  if (!check.checked) {
+    std::cout << "check    frames.bin format " << run.formatVersion
+              << " (recorded before the per-block CRC): not checked\n";
+  } else if (check.ok()) {
+    std::cout << "check    " << run.blocks.size() << " blocks, every CRC matches\n";
+  } else {
+    std::cout << "check    " << check.damaged.size() << " damaged part(s) of frames.bin, "
+              << check.framesRead << " of " << run.frames << " frames intact\n";
+    for (const auto& b : check.damaged) std::cout << "  ! " << b.describe() << "\n";
+  }
+  for (const auto& p : run.problems) std::cout << "  ! " << p << "\n";
+  if (d["recording"].is_object() && !d["recording"].value("complete", true))
+    std::cout << "  ! recording stopped early: " << d["recording"].value("message", "") << "\n";
   for (const auto& c : changes) std::cout << "  " << c.dump() << "\n";
   for (const auto& f : faults) std::cout << "  " << f.dump() << "\n";
   if (d.contains("summary_timing")) std::cout << "timing   " << d["summary_timing"].dump() << "\n";
+  return rc;
 }
 
-void exportRun(const RunsOptions& o) {
+// Returns the exit status: 0, or 1 when damaged blocks were left out of the export.
+int exportRun(const RunsOptions& o) {
   const core::RunLog run = core::openRun(core::resolveRun(o.dir(), o.run));
+  core::FrameReadReport report;
   if (o.format == "csv") {
-    core::exportCsv(run, o.out);
+    report = core::exportCsv(run, o.out);
   } else if (o.format == "mat") {
-    core::exportMat(run, o.out);
+    report = core::exportMat(run, o.out);
   } else {
     throw core::InputError("--format '" + o.format + "': expected csv or mat");
   }
-  std::cerr << "cmglab runs: exported " << run.frames << " frames of " << run.id << " to "
-            << o.out << "\n";
+  for (const auto& b : report.damaged)
+    std::cerr << "cmglab runs: " << run.dir << "/" << b.describe() << "\n";
+  std::cerr << "cmglab runs: exported " << report.framesRead << " frames of " << run.id << " to "
+            << o.out;
+  if (!report.ok()) {
+    std::cerr << " (" << run.frames - report.framesRead << " of " << run.frames
+              << " frames left out: " << report.damaged.size() << " damaged part(s) of "
+              << "frames.bin; exit status 1)";
+  }
+  std::cerr << "\n";
+  return report.ok() ? 0 : 1;
 }
 
 }  // namespace
@@ -133,10 +181,7 @@ void addRunsCommand(CLI::App& root, CommandContext& context) {
   showCmd->add_option("run", o->run, "Run id, unique prefix, 'latest' or directory")->required();
   showCmd->add_flag("--json", o->json, "Print JSON");
   addRunsDir(showCmd, *o);
-  showCmd->callback([o, &context] {
-    show(*o);
-    context.exitCode = 0;
-  });
+  showCmd->callback([o, &context] { context.exitCode = show(*o); });
 
   CLI::App* exportCmd = runs->add_subcommand("export", "Export a run to CSV or MATLAB .mat");
   exportCmd->add_option("run", o->run, "Run id, unique prefix, 'latest' or directory")
@@ -144,10 +189,7 @@ void addRunsCommand(CLI::App& root, CommandContext& context) {
   exportCmd->add_option("--format", o->format, "csv | mat")->capture_default_str();
   exportCmd->add_option("--out", o->out, "Output file")->required();
   addRunsDir(exportCmd, *o);
-  exportCmd->callback([o, &context] {
-    exportRun(*o);
-    context.exitCode = 0;
-  });
+  exportCmd->callback([o, &context] { context.exitCode = exportRun(*o); });
 }
 
 }  // namespace cmg::app

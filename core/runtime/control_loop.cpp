@@ -301,6 +301,11 @@ void ControlLoop::handle(const Command& c) noexcept {
       session_.requestStop();
       if (state_ != LoopState::Faulted) setState(LoopState::Stopping);
       return;
+    case CommandType::RecordingFailed:
+      // Same path as STOP, but latched as its own fault so that the summary says why.
+      session_.raiseFault(FaultCode::RecordingFailed);
+      if (state_ != LoopState::Faulted) setState(LoopState::Stopping);
+      return;
     case CommandType::Abort:
     case CommandType::Quit:
       if (c.type == CommandType::Quit && state_ == LoopState::Idle) {

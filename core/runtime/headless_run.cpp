@@ -140,6 +140,8 @@ RunOutcome runHeadless(const RunOptions& options) {
   TelemetryConsumer& summaryEvents = loop.addConsumer("summary", summaryOptions);
 
   const bool logging = options.log || !options.runsDir.empty() || !options.recordCsv.empty();
+  const RecordErrorPolicy recordPolicy =
+      parseRecordErrorPolicy(options.onRecordError, "--on-record-error");
   std::unique_ptr<Recorder> recorder;
   TelemetryConsumer* recorderConsumer = nullptr;
   if (logging) {
@@ -157,9 +159,15 @@ RunOutcome runHeadless(const RunOptions& options) {
     info.sequenceFile = options.sequenceFile;
     info.period_s = session.dt();
     info.realtime = realtime;
+    RecorderLimits limits;
+    limits.reserveBytes = options.recordReserve_bytes;
+    limits.maxBytes = options.recordMax_bytes > 0
+                          ? options.recordMax_bytes
+                          : runSizeCap(expectedRunTime(options.duration_s, sequence.get()),
+                                       session.dt(), loop.frameLayout().size() + 2);
     recorder = std::make_unique<Recorder>(
         options.runsDir.empty() ? defaultRunsDir() : options.runsDir, info, loop.frameLayout(),
-        session.parameters(), names, *recorderConsumer);
+        session.parameters(), names, *recorderConsumer, limits);
     recorder->start();
   }
 
@@ -175,9 +183,14 @@ RunOutcome runHeadless(const RunOptions& options) {
   };
   StopSignalScope stopSignals;
   bool stopSent = false;
+  bool recordingFailureHandled = false;
   loop.start();
   while (!loop.done()) {
     if (gStopSignal != 0 && !stopSent) stopSent = loop.post(CommandType::Stop);
+    // The run log stopped (disk full, reserve, size cap): stop the run, or go on unrecorded.
+    if (recorder && !recordingFailureHandled && recorder->failed())
+      recordingFailureHandled = recordPolicy == RecordErrorPolicy::Continue ||
+                                loop.post(CommandType::RecordingFailed);
     drainEvents();
     std::this_thread::sleep_for(std::chrono::milliseconds(realtime ? 20 : 2));
   }
@@ -250,9 +263,14 @@ RunOutcome runHeadless(const RunOptions& options) {
                {"latency_s", h.latency_s},  {"jitter_s", h.jitter_s}};
 
   std::string status = "completed";
+  s["warnings"] = nlohmann::json::array();
   if (session.fault() != FaultCode::None) {
     status = "aborted";
     s["fault"] = toString(session.fault());
+  } else if (recorder && recorder->failed() && recordPolicy == RecordErrorPolicy::StopRun) {
+    // The recording stopped so late that the run ended before the fault could be latched.
+    status = "aborted";
+    s["fault"] = toString(FaultCode::RecordingFailed);
   } else if (runner.state() == SequenceState::Failed || !allPass) {
     status = "failed";
   }
@@ -266,8 +284,24 @@ RunOutcome runHeadless(const RunOptions& options) {
                       {"event_drops", recorderConsumer->eventDrops()}};
     s["run_id"] = recorder->id();
     s["run_dir"] = recorder->dir();
+    s["recording"] = recorder->recordingJson();
     recorder->finish(status, s);
-    if (!options.recordCsv.empty()) exportCsv(openRun(recorder->dir()), options.recordCsv);
+    s["recording"] = recorder->recordingJson();  // finish() may have failed to write meta.json
+    if (recorder->failed()) {
+      const RecordingFailure& f = recorder->failure();
+      s["warnings"].push_back(
+          "recording stopped at t = " + std::to_string(f.t) + " s after " +
+          std::to_string(f.frames) + " frames: " + f.message +
+          (recordPolicy == RecordErrorPolicy::Continue ? "; the run went on unrecorded" : ""));
+    }
+    if (!options.recordCsv.empty()) {
+      try {
+        exportCsv(openRun(recorder->dir()), options.recordCsv);
+      } catch (const InputError& e) {
+        out.outputError = e.what();  // the summary is still written where it was asked to go
+        s["warnings"].push_back(std::string("--record: ") + e.what());
+      }
+    }
   }
   return out;
 }

@@ -45,11 +45,22 @@ struct RunOptions {
   int rtPriority = 50;                    ///< --realtime: SCHED_FIFO priority to try (0: none)
   /// Optional hard stop on simulated time, s (guards runs whose sequence has no timeouts).
   double maxTime_s = 24.0 * 3600.0;
+  /// Run log limits (core/recorder/recorder.h): free space to leave on the runs directory's
+  /// filesystem, bytes (< 0: min(1 GiB, 5 %)); size cap of the run, bytes (0: derived from the
+  /// run's length, runSizeCap); and what the run does when its recording stops early ("stop":
+  /// fault recording_failed, controlled stop; "continue": go on unrecorded, warning in the
+  /// summary).
+  std::int64_t recordReserve_bytes = -1;
+  std::uint64_t recordMax_bytes = 0;
+  std::string onRecordError = "stop";
 };
 
 struct RunOutcome {
   nlohmann::json summary;
   int exitCode = 0;  ///< 0 all checks passed, 1 a check failed or the run aborted
+  /// Set when an output of the run could not be written (--record FILE: the message names the
+  /// file); the summary is complete all the same, and the CLI exits 2 after writing it.
+  std::string outputError;
 };
 
 RunOutcome runHeadless(const RunOptions& options);

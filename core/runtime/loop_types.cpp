@@ -27,6 +27,7 @@ const char* toString(CommandType type) noexcept {
     case CommandType::SetParameter: return "set_parameter";
     case CommandType::RefuseParameter: return "refuse_parameter";
     case CommandType::Quit: return "quit";
+    case CommandType::RecordingFailed: return "recording_failed";
   }
   return "?";
 }

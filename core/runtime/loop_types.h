@@ -43,6 +43,8 @@ enum class CommandType : std::uint8_t {
   RefuseParameter,  ///< internal: a request refused on the owner thread (`text`), reported in
                     ///< order as a ParameterRefused event
   Quit,          ///< leave the loop (after the controlled stop if it was moving)
+  RecordingFailed,  ///< the owner saw the run log stop (Recorder::failed) and the policy is to
+                    ///< stop: latch FaultCode::RecordingFailed (controlled stop, like Stop)
 };
 const char* toString(CommandType type) noexcept;
 

@@ -40,6 +40,8 @@ enum class FaultCode : std::uint8_t {
   LinkLost = 4,     ///< device reported ReadStatus::Lost
   NonFinite = 5,    ///< the controller produced NaN/inf
   Watchdog = 6,     ///< missed deadlines / stall (raised by the real-time loop)
+  RecordingFailed = 16,  ///< the run log could no longer be written (disk full, free-space
+                         ///< reserve, size cap) and the run's policy is to stop
 };
 const char* toString(FaultCode code);
 
