@@ -122,7 +122,8 @@ int show(const RunsOptions& o) {
     std::cout << "check    frames.bin format " << run.formatVersion
               << " (recorded before the per-block CRC): not checked\n";
   } else if (check.ok()) {
-    std::cout << "check    " << run.blocks.size() << " blocks, every CRC matches\n";
+    std::cout << "check    every CRC matches (" << run.blocks.size() << " block"
+              << (run.blocks.size() == 1 ? "" : "s") << ")\n";
   } else {
     std::cout << "check    " << check.damaged.size() << " damaged part(s) of frames.bin, "
               << check.framesRead << " of " << run.frames << " frames intact\n";

@@ -52,7 +52,8 @@ TEST(recorder_Limits, TheSizeCapStopsTheRecordingWithAnEventWhileTheRunGoesOn) {
   EXPECT_FALSE(log.meta["recording"]["complete"].get<bool>());
   EXPECT_EQ(log.meta["recording"]["reason"], "size_cap");
   EXPECT_EQ(log.meta["status"], "completed");  // meta.json still written at the end
-  const nlohmann::json* stop = findEvent(readEvents(log), "recording_stopped");
+  const nlohmann::json events = readEvents(log);
+  const nlohmann::json* stop = findEvent(events, "recording_stopped");
   ASSERT_NE(stop, nullptr);
   EXPECT_EQ((*stop)["reason"], "size_cap");
   EXPECT_EQ((*stop)["frames"], log.frames);
@@ -90,14 +91,15 @@ TEST(recorder_Limits, TheFreeSpaceReserveStopsTheRecordingBeforeTheFilesystemFil
   EXPECT_GE(freeBytes + 64 * 1024, defaultReserve(total)) << freeBytes;
   const RunLog log = openRun(r.dir);
   EXPECT_EQ(log.meta["recording"]["reason"], "reserve");
-  EXPECT_NE(findEvent(readEvents(log), "recording_stopped"), nullptr);
+  const nlohmann::json events = readEvents(log);
+  EXPECT_NE(findEvent(events, "recording_stopped"), nullptr);
   FrameReadReport report = readFrames(log, [](const double*) {});
   EXPECT_TRUE(report.ok());
   EXPECT_EQ(report.framesRead, r.failure.frames);
 }
 
 TEST(recorder_Limits, AFilesystemThatFillsUpGivesWriteFailedAndFinishStillCompletes) {
-  TmpfsMount fsys(1u << 20);
+  TmpfsMount fsys(3u << 20);  // room for two 1 MiB blocks, not for 10 s of 64 channels
   if (!fsys.ok()) GTEST_SKIP() << "cannot mount a tmpfs here (" << fsys.error() << ")";
   RecorderLimits limits;
   limits.reserveBytes = 0;  // no reserve: write until the filesystem says no
