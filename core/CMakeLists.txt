@@ -6,6 +6,7 @@ add_library(cmg_core STATIC
   params/parameter_registry.cpp
   signals/signal_layout.cpp
   rig/device_factory.cpp
+  rig/physical_ranges.cpp
 )
 target_include_directories(cmg_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(cmg_core PUBLIC CMGLAB_VERSION="${PROJECT_VERSION}")

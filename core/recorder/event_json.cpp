@@ -55,8 +55,10 @@ nlohmann::json eventToJson(const Event& e, const EventNames& n) {
           if (l.name == e.text) j["signal"] = l.signal;
         j["value"] = num(e.a);
         j["bound"] = num(e.b);
-      } else if (code == FaultCode::StepLimit) {
-        j["value"] = num(e.a);
+      } else if (code == FaultCode::StepLimit || code == FaultCode::StopTimeout ||
+                 code == FaultCode::SensorOutOfRange) {
+        if (code == FaultCode::SensorOutOfRange) j["signal"] = e.text;
+        j["value"] = num(e.a);  // stop_timeout: the stop's duration, s; bound: the timeout
         j["bound"] = num(e.b);
       }
       break;
@@ -74,6 +76,8 @@ nlohmann::json eventToJson(const Event& e, const EventNames& n) {
         // Not observed: the link was down and the device's firmware watchdog stopped the rig.
         j["by"] = "device_failsafe";
         j["link_down_s"] = num(e.a);
+      } else if (e.index == 2) {
+        j["by"] = "motors_off";  // an escalated stop or an implausible sensor
       }
       break;
     case EventCode::FaultReset: j["type"] = "fault_reset"; break;

@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -28,6 +29,11 @@ struct ChannelSpec {
   std::string name;  ///< e.g. "q1" (sensor) or "T1" (actuator)
   std::string unit;  ///< SI unit text
   std::string description;
+  /// Physical range of a sensor channel: |value| <= range (SI) for anything the rig can really
+  /// do (a counter's span, a gyro's full scale, a mechanical stop), used to refuse initial values
+  /// and to flag implausible telemetry (core/rig/physical_ranges.h). Infinity: derived from the
+  /// channel's software limit, if any (see physical_ranges.h), else unchecked.
+  double range = std::numeric_limits<double>::infinity();
 };
 
 struct DeviceLayout {
@@ -99,7 +105,8 @@ class Device {
   /// actuators by itself (a firmware watchdog), s; 0 when it has none the host can rely on.
   /// When the link is lost the host can neither command nor observe the rig: the session then
   /// takes the safe state as reached once the link has been down for this long (and says that the
-  /// state was not observed). A device answering 0 stays Stopping until its link returns.
+  /// state was not observed). A device answering 0 stays Stopping until its link returns or the
+  /// stop's time bound (safety.stop_timeout_s, core/runtime/stop_supervisor.h) escalates.
   virtual double failsafeTimeout_s() const noexcept { return 0.0; }
 };
 

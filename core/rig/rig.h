@@ -26,6 +26,10 @@ struct ModeSpec {
   std::string name;                    ///< e.g. "hold", "home", "phase_loop"
   std::string description;             ///< one line, shown in the GUI and `cmglab params`
   std::vector<std::string> setpoints;  ///< names accepted in a step's "setpoints" object
+  /// Physical range of each set-point, |value| <= range (SI), same order as `setpoints`; a
+  /// missing or infinite entry falls back to the range of the sensor of the same name, if any
+  /// (physical_ranges.h). A sequence asking for more is refused before the run.
+  std::vector<double> setpointRanges = {};
 };
 
 /// A software limit the runtime's safety supervisor checks every tick: |signal| <= parameter.

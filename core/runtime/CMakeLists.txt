@@ -10,6 +10,7 @@ target_sources(cmg_core PRIVATE
   loop_types.cpp
   realtime_process.cpp
   safety_supervisor.cpp
+  stop_supervisor.cpp
   timing_stats.cpp
 )
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../recorder/CMakeLists.txt)

@@ -37,6 +37,8 @@ ControlLoop::ControlLoop(ControlSession& session, LoopClock& clock, ControlLoopC
   frameLayout_.add("loop.fault", "", "1 while a fault is latched");
   frame_.assign(frameLayout_.size() + FrameQueue::kFirstSignal, 0.0);
   for (const LimitSpec& l : session_.rig().limits()) limitNames_.push_back(l.name);
+  for (const ChannelSpec& c : session_.rig().deviceLayout().sensors) sensorNames_.push_back(c.name);
+  stop_.configure(session_.parameters());
   simulated_ = session_.device().isSimulated();
   // The supervisor owns the watchdog thresholds and verdict; the loop feeds it the timing.
   session_.safety().setWatchdog(config_.maxMissedDeadlines, config_.stallTimeout_s);
@@ -298,7 +300,12 @@ void ControlLoop::handle(const Command& c) noexcept {
       return;
     case CommandType::Stop:
       emit(EventCode::StopRequested, 0, 0.0, 0.0, "stop", c.id);
-      session_.requestStop();
+      if (stop_.onStopCommand(session_.safetyState())) {
+        // The operator insists while the controlled stop runs: do not make them wait for it.
+        session_.escalateStop(FaultCode::StopEscalated);
+      } else {
+        session_.requestStop();
+      }
       if (state_ != LoopState::Faulted) setState(LoopState::Stopping);
       return;
     case CommandType::Abort:
@@ -324,6 +331,7 @@ void ControlLoop::handle(const Command& c) noexcept {
       // Validated on the owner thread; re-checked here only for the index (cheap, no strings).
       if (c.index >= session_.parameterValues().size()) return refuse("bad parameter index");
       session_.applyParameter(c.index, c.value);  // emits ParameterChanged -> ParameterApplied
+      stop_.onParameter(c.index, c.value);
       ++paramsApplied_;
       return;
     case CommandType::RefuseParameter:
@@ -385,6 +393,9 @@ void ControlLoop::translateSessionEvents() noexcept {
         if (code == FaultCode::LimitTrip && s.b >= 0 &&
             static_cast<std::size_t>(s.b) < limitNames_.size()) {
           copyText(e.text, Event::kTextSize, limitNames_[static_cast<std::size_t>(s.b)]);
+        } else if (code == FaultCode::SensorOutOfRange && s.b >= 0 &&
+                   static_cast<std::size_t>(s.b) < sensorNames_.size()) {
+          copyText(e.text, Event::kTextSize, sensorNames_[static_cast<std::size_t>(s.b)]);
         } else {
           e.setText(toString(code));
         }
@@ -469,6 +480,12 @@ void ControlLoop::runTick(const TickTiming& timing) noexcept {
     emit(EventCode::Overrun, 0, static_cast<double>(timing.skipped),
          static_cast<double>(scheduler_.overruns()));
   }
+
+  // The stop's time bound, before the tick so that the escalated commands go out in it.
+  const StopVerdict sv =
+      stop_.onTick(session_.safetyState(), config_.realtime ? clock_.now() : session_.time());
+  if (sv.escalate && !session_.motorsOff())
+    session_.escalateStop(FaultCode::StopTimeout, sv.elapsed_s, sv.bound_s);
 
   session_.tick();
   translateSessionEvents();

@@ -11,10 +11,16 @@
 // code path, deterministic) → drain commands (state changes; parameter changes applied at this
 // tick boundary) → watchdog (too many consecutive missed deadlines or a stall raise
 // FaultCode::Watchdog in the session) → session.tick() (limits, link loss and the controlled
-// stop live there) → session events translated to Event and fanned out → one telemetry frame to
+// stop live there; the stop's time bound is checked just before: StopSupervisor) → session
+// events translated to Event and fanned out → one telemetry frame to
 // every consumer (a full queue counts a drop and the loop goes on; the recorder's queue is sized
 // never to drop) → state machine (a latched fault is Stopping, then Faulted once safe; it never
 // resumes on its own: Reset re-arms).
+//
+// A stop always ends: a controlled stop that has not reached the safe state after the rig's
+// safety.stop_timeout_s, or a STOP command while it runs (a second STOP press, Esc, a second
+// SIGINT/SIGTERM), escalates to the rig's "motors off" safe state (ControlSession::escalateStop;
+// faults stop_timeout / stop_escalated), so Stopping always leads to Faulted / Aborted.
 //
 // Pause: with a simulated device the session is not ticked (simulated time freezes) and Step runs
 // one tick; with hardware the loop keeps ticking with the sequence paused (the rig holds — a
@@ -52,6 +58,7 @@
 #include "core/runtime/loop_types.h"
 #include "core/runtime/mailbox.h"
 #include "core/runtime/spsc_queue.h"
+#include "core/runtime/stop_supervisor.h"
 #include "core/signals/signal_layout.h"
 
 namespace cmg::core {
@@ -191,6 +198,8 @@ class ControlLoop final {
   // ---- after join() (or from the control thread) ----
   LoopState state() const noexcept { return state_; }
   const ControlSession& session() const noexcept { return session_; }
+  /// The stop's time bound (timeout(), parameter safety.stop_timeout_s).
+  const StopSupervisor& stopSupervisor() const noexcept { return stop_; }
   /// Watchdog trips (missed deadlines / stall) raised by the loop.
   std::uint64_t watchdogTrips() const noexcept { return watchdogTrips_; }
   /// Scheduling policy the control thread got ("SCHED_FIFO 50", "SCHED_OTHER (...)"). Read it
@@ -260,6 +269,8 @@ class ControlLoop final {
   double lastJitter_ = 0.0;
   std::vector<double> frame_;       // scratch frame, filled once and copied to each consumer
   std::vector<std::string> limitNames_;
+  std::vector<std::string> sensorNames_;  // sensor_out_of_range events name the sensor
+  StopSupervisor stop_;
   std::atomic<bool> everStarted_{false};
   std::string scheduling_ = "SCHED_OTHER";  // written by the control thread before it runs
   std::atomic<bool> schedulingApplied_{false};  // release after scheduling_ is written

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "core/common/errors.h"
+#include "core/rig/physical_ranges.h"
 
 namespace cmg::core {
 
@@ -47,6 +48,8 @@ void ControlSession::configure() {
   holdSetpoints_.assign(64, std::numeric_limits<double>::quiet_NaN());
 
   safety_.configure(rig_->limits(), layout_, params_);
+  sensorRange_ = sensorRanges(*rig_, params_);
+  motorsOff_ = false;
   tick_ = 0;
   holdPending_ = true;
   configured_ = true;
@@ -54,12 +57,16 @@ void ControlSession::configure() {
 
 void ControlSession::setInitial(const std::string& signal, double value) {
   if (!configured_) throw ConfigError("setInitial before configure");
+  checkInitialValue(*rig_, params_, signal, value);  // 1e30 rad/s is refused, not run
   device_->setInitial(signal, value);
 }
 
 void ControlSession::loadSequence(std::shared_ptr<Sequence> sequence, bool autoStart) {
   if (!configured_) throw ConfigError("loadSequence before configure");
-  if (sequence) bindSequence(*sequence, *rig_, layout_, params_);
+  if (sequence) {
+    bindSequence(*sequence, *rig_, layout_, params_);
+    checkSetpoints(*sequence, *rig_, params_);
+  }
   sequence_ = std::move(sequence);
   sequenceRunner_.load(sequence_.get());
   checks_.reset(sequence_ ? sequence_->checks : std::vector<CheckSpec>{});
@@ -108,9 +115,24 @@ void ControlSession::raiseFault(FaultCode code, std::int64_t detail, double valu
   latch(code, detail, value, bound);
 }
 
+void ControlSession::escalateStop(FaultCode code, double value, double bound) noexcept {
+  if (motorsOff_ || !safety_.escalate(code, -1, tick_, time(), value, bound)) return;
+  motorsOff_ = true;
+  SessionEvent e;
+  e.code = SessionEventCode::FaultLatched;
+  e.tick = tick_;
+  e.t = time();
+  e.a = static_cast<std::int64_t>(code);
+  e.b = -1;
+  e.value = value;
+  e.old = bound;
+  push(e);
+}
+
 bool ControlSession::resetFault() noexcept {
   if (safety_.fault() == FaultCode::None) return true;
   if (!safety_.reset()) return false;  // only once the safe state is reached
+  motorsOff_ = false;
   holdPending_ = true;
   SessionEvent e;
   e.code = SessionEventCode::FaultReset;
@@ -205,6 +227,33 @@ void ControlSession::handle(const SequenceAction& action, double t) noexcept {
   }
 }
 
+void ControlSession::checkSensorRanges() noexcept {
+  // Plain comparisons against a flat array (configure time): no allocation in the tick. NaN is
+  // left to the limits and the non-finite command check, as before.
+  for (std::size_t i = 0; i < sensors_.size() && i < sensorRange_.size(); ++i) {
+    const double x = sensors_[i];
+    if (!(std::fabs(x) > sensorRange_[i])) continue;
+    if (!safety_.latched()) {
+      latch(FaultCode::SensorOutOfRange, static_cast<std::int64_t>(i), x, sensorRange_[i]);
+    } else if (safety_.escalate(FaultCode::SensorOutOfRange, static_cast<std::int64_t>(i),
+                                       tick_, time(), x, sensorRange_[i])) {
+      SessionEvent e;
+      e.code = SessionEventCode::FaultLatched;
+      e.tick = tick_;
+      e.t = time();
+      e.a = static_cast<std::int64_t>(FaultCode::SensorOutOfRange);
+      e.b = static_cast<std::int64_t>(i);
+      e.value = x;
+      e.old = sensorRange_[i];
+      push(e);
+    }
+    // A closed-loop stop computed from an implausible measurement is not trusted (it could
+    // drive the rig the wrong way at full torque): motors off, as for a lost link.
+    motorsOff_ = true;
+    return;
+  }
+}
+
 void ControlSession::tick() noexcept {
   const double t = time();
   TickInput in;
@@ -220,6 +269,7 @@ void ControlSession::tick() noexcept {
     ++lostTicks_;
   } else {
     lostTicks_ = 0;
+    if (!motorsOff_ && safety_.state() != SafetyState::Safe) checkSensorRanges();
   }
 
   double* sig = signals_.data();
@@ -253,7 +303,7 @@ void ControlSession::tick() noexcept {
   if (safety_.latched()) {
     // Same tick as the trip: the actuators written below are already the safe-stop commands.
     bool safe = rig_->updateSafeStop(in, actuators_.data(), sig);
-    if (in.status == ReadStatus::Lost) {
+    if (in.status == ReadStatus::Lost || motorsOff_) {
       // No fresh measurement: a closed-loop stop computed from the last good (stale) reading
       // could push the rig anywhere if the commands still get through (a one-way loss). Motors
       // off instead (Rig::linkLostCommands) — what the device's firmware watchdog does when they
@@ -266,6 +316,11 @@ void ControlSession::tick() noexcept {
     // failsafeTimeout_s, counted at most from our first Lost tick (the commands we sent up to
     // then may have reached it). After that time the actuators are off either way; the event
     // says the state is assumed, not observed.
+    // Motors off (an escalation, an implausible sensor) is the escalated safe state: the zero
+    // commands go out in this tick. With the link down they may not arrive, but a stop must
+    // end: an escalated stop is over either way (its trip records say why).
+    const bool byMotorsOff = !safe && motorsOff_;
+    if (byMotorsOff) safe = true;
     bool byFailsafe = false;
     const double failsafe = device_->failsafeTimeout_s();
     if (!safe && failsafe > 0.0 && lostTicks_ > 0 &&
@@ -279,7 +334,7 @@ void ControlSession::tick() noexcept {
       e.code = SessionEventCode::SafeStateReached;
       e.tick = tick_;
       e.t = t;
-      e.a = byFailsafe ? 1 : 0;
+      e.a = byFailsafe ? 1 : byMotorsOff ? 2 : 0;
       e.value = byFailsafe ? static_cast<double>(lostTicks_) * dt_ : 0.0;
       push(e);
     }

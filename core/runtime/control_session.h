@@ -20,6 +20,10 @@
 // state is reached). While the device reads Lost the commands are the rig's linkLostCommands()
 // (motors off: a stop computed from stale readings is not trusted), and once it has read Lost for the device's
 // failsafeTimeout_s the safe state is taken as reached, unobserved (SafeStateReached a = 1).
+// A sensor reading beyond its physical range (core/rig/physical_ranges.h) latches
+// SensorOutOfRange (or escalates a stop in progress) and the commands go to motors off at once;
+// so does escalateStop() (the control loop's stop bound, a second STOP). With motors off and the
+// link up the safe state is reached in that tick (SafeStateReached a = 2).
 //
 // Thread: construct, configure(), setInitial(), loadSequence(), activate() on the owner thread.
 // tick(), applyParameter(), requestStop(), startSequence(), pauseSequence(), skipStep(),
@@ -102,6 +106,14 @@ class ControlSession {
   /// with the observed value and the bound it exceeded, recorded in the trip history).
   void raiseFault(FaultCode code, std::int64_t detail = -1, double value = 0.0,
                   double bound = 0.0) noexcept;
+  /// Escalates the controlled stop in progress to the rig's "motors off" safe state
+  /// (Rig::linkLostCommands every tick until resetFault()): `code` is StopTimeout (value = the
+  /// stop's duration so far, bound = the timeout, s) or StopEscalated (an operator's second
+  /// STOP). Recorded as a new trip and a FaultLatched event; the safe state counts as reached in
+  /// the next tick whose commands reach the device. No effect unless stopping.
+  void escalateStop(FaultCode code, double value = 0.0, double bound = 0.0) noexcept;
+  /// True once the commands are "motors off" because of an escalation or an implausible sensor.
+  bool motorsOff() const noexcept { return motorsOff_; }
   /// Clears a latched fault once the safe state is reached; returns false otherwise. The rig
   /// then holds its current position (hold mode); a sequence does not resume.
   bool resetFault() noexcept;
@@ -147,6 +159,7 @@ class ControlSession {
   void latch(FaultCode code, std::int64_t limit, double value, double bound) noexcept;
   void handle(const SequenceAction& action, double t) noexcept;
   void enterHold(const double* sensors) noexcept;
+  void checkSensorRanges() noexcept;
 
   std::unique_ptr<Rig> rig_;
   std::unique_ptr<Device> device_;
@@ -164,6 +177,7 @@ class ControlSession {
   std::vector<double> actuators_;
   std::vector<double> signals_;
   std::vector<double> holdSetpoints_;
+  std::vector<double> sensorRange_;  // physical range per sensor (physical_ranges.h), inf: none
   SafetySupervisor safety_;  // limits, fault latch, trip history
   std::shared_ptr<Sequence> sequence_;
   SequenceRunner sequenceRunner_;
@@ -177,6 +191,7 @@ class ControlSession {
   bool startRequested_ = false;
   bool skipRequested_ = false;
   bool holdPending_ = true;
+  bool motorsOff_ = false;  // escalated / implausible sensor: Rig::linkLostCommands until reset
 };
 
 }  // namespace cmg::core

@@ -25,17 +25,22 @@ namespace cmg::core {
 namespace {
 
 // SIGINT / SIGTERM during a run request the software STOP (controlled stop, status "aborted"),
-// so Ctrl-C never leaves a rig mid-maneuver. The handler only stores a flag (async-signal-safe).
-volatile std::sig_atomic_t gStopSignal = 0;
-extern "C" void onStopSignal(int sig) { gStopSignal = sig; }
+// so Ctrl-C never leaves a rig mid-maneuver; each further one is another STOP, which escalates
+// a controlled stop still running to motors off at once (ControlLoop, StopSupervisor). The
+// handler only counts (async-signal-safe; both signals are blocked while it runs, so the
+// increment is never interleaved).
+volatile std::sig_atomic_t gStopSignals = 0;
+extern "C" void onStopSignal(int) { gStopSignals = gStopSignals + 1; }
 
 struct StopSignalScope {
   struct sigaction oldInt {}, oldTerm {};
   StopSignalScope() {
-    gStopSignal = 0;
+    gStopSignals = 0;
     struct sigaction sa {};
     sa.sa_handler = onStopSignal;
     sigemptyset(&sa.sa_mask);
+    sigaddset(&sa.sa_mask, SIGINT);
+    sigaddset(&sa.sa_mask, SIGTERM);
     sigaction(SIGINT, &sa, &oldInt);
     sigaction(SIGTERM, &sa, &oldTerm);
   }
@@ -70,6 +75,10 @@ std::pair<std::string, std::string> splitAssignment(const std::string& text, con
 
 RunOutcome runHeadless(const RunOptions& options) {
   const auto wallStart = std::chrono::steady_clock::now();
+  // sched_get_priority_max(SCHED_FIFO) is 99 on Linux; a value outside is a typo, not a wish.
+  if (options.rtPriority < 0 || options.rtPriority > 99)
+    throw InputError("--rt-priority " + std::to_string(options.rtPriority) +
+                     ": must be within [0, 99] (0: do not try SCHED_FIFO)");
   auto rig = makeRig(options.rig);
   ParameterRegistry params = loadRigParameters(options.rig);
 
@@ -104,7 +113,12 @@ RunOutcome runHeadless(const RunOptions& options) {
   for (const auto& assignment : options.initial) {
     const auto [name, value] = splitAssignment(assignment, "--initial");
     session.signals().indexOf(name);  // unknown signal -> InputError naming it
-    session.setInitial(name, parseNumber(value, "--initial " + name));
+    const double v = parseNumber(value, "--initial " + name);
+    try {
+      session.setInitial(name, v);  // beyond the signal's physical range -> InputError
+    } catch (const InputError& e) {
+      throw InputError("--initial " + assignment + ": " + e.what());
+    }
   }
   session.loadSequence(sequence);
 
@@ -174,10 +188,11 @@ RunOutcome runHeadless(const RunOptions& options) {
     }
   };
   StopSignalScope stopSignals;
-  bool stopSent = false;
+  std::sig_atomic_t stopsSent = 0;
   loop.start();
   while (!loop.done()) {
-    if (gStopSignal != 0 && !stopSent) stopSent = loop.post(CommandType::Stop);
+    // One STOP per signal: the first starts the controlled stop, a second escalates it.
+    while (stopsSent < gStopSignals && loop.post(CommandType::Stop)) ++stopsSent;
     drainEvents();
     std::this_thread::sleep_for(std::chrono::milliseconds(realtime ? 20 : 2));
   }
@@ -237,7 +252,9 @@ RunOutcome runHeadless(const RunOptions& options) {
   s["events"] = events;
   s["timing"] = toJson(loop.timing());
   s["timing"]["scheduling"] = loop.scheduling();
-  s["trips"] = session.safety().tripsJson();
+  std::vector<std::string> sensorNames;
+  for (const ChannelSpec& c : session.rig().deviceLayout().sensors) sensorNames.push_back(c.name);
+  s["trips"] = session.safety().tripsJson(sensorNames);
   s["watchdog_trips"] = loop.watchdogTrips();
   s["parameter_changes"] = {{"applied", loop.parametersApplied()},
                             {"refused", loop.parametersRefused()}};

@@ -61,11 +61,13 @@ enum class EventCode : std::uint16_t {
   ParameterApplied,    ///< index = registry index, a = old value, b = new value
   ParameterRefused,    ///< index = registry index, b = requested value, text = reason
   FaultLatched,        ///< index = FaultCode (control_session.h), a = value, b = bound,
-                       ///< text = limit name for a limit trip, else the fault name
+                       ///< text = limit name for a limit trip, the sensor for
+                       ///< sensor_out_of_range, else the fault name
   WatchdogTrip,        ///< index = 0 missed deadlines (a = consecutive count), 1 stall (a = s)
   StopRequested,       ///< STOP command received
   SafeStateReached,    ///< Rig::updateSafeStop returned true (index 0), or the link was down
-                       ///< longer than the device failsafe (index 1, a = link down, s)
+                       ///< longer than the device failsafe (index 1, a = link down, s), or
+                       ///< motors off after an escalated stop / implausible sensor (index 2)
   FaultReset,          ///< Reset accepted (latch cleared)
   CommandRefused,      ///< index = CommandType, text = reason (e.g. "reset while moving")
   Overrun,             ///< a = deadlines skipped this time, b = total overruns so far

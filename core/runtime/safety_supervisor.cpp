@@ -24,6 +24,9 @@ const char* toString(FaultCode code) {
     case FaultCode::LinkLost: return "link_lost";
     case FaultCode::NonFinite: return "non_finite";
     case FaultCode::Watchdog: return "watchdog";
+    case FaultCode::StopTimeout: return "stop_timeout";
+    case FaultCode::StopEscalated: return "stop_escalated";
+    case FaultCode::SensorOutOfRange: return "sensor_out_of_range";
   }
   return "?";
 }
@@ -115,6 +118,27 @@ bool SafetySupervisor::latch(FaultCode code, std::int64_t limit, std::uint64_t t
   return true;
 }
 
+bool SafetySupervisor::escalate(FaultCode code, std::int64_t detail, std::uint64_t tick,
+                                double t, double value, double bound) noexcept {
+  if (state_ != SafetyState::Stopping) return false;
+  fault_ = code;
+  ++tripTotal_;
+  if (tripCount_ < kMaxTrips) {
+    TripRecord& r = trips_[tripCount_];
+    r = TripRecord{};
+    r.code = code;
+    r.limit = detail;
+    r.tick = tick;
+    r.t = t;
+    r.value = value;
+    r.bound = bound;
+    current_ = tripCount_++;
+  } else {
+    current_ = kMaxTrips;
+  }
+  return true;
+}
+
 void SafetySupervisor::noteSafeReached(std::uint64_t tick, double t) noexcept {
   if (state_ != SafetyState::Stopping) return;
   state_ = SafetyState::Safe;
@@ -133,7 +157,7 @@ bool SafetySupervisor::reset() noexcept {
   return true;
 }
 
-nlohmann::json SafetySupervisor::tripsJson() const {
+nlohmann::json SafetySupervisor::tripsJson(const std::vector<std::string>& sensors) const {
   nlohmann::json out = nlohmann::json::array();
   for (std::size_t i = 0; i < tripCount_; ++i) {
     const TripRecord& r = trips_[i];
@@ -146,6 +170,9 @@ nlohmann::json SafetySupervisor::tripsJson() const {
       j["parameter"] = limits_[r.limit].parameter;
     } else if (r.code == FaultCode::Watchdog) {
       j["watchdog"] = r.limit == 0 ? "missed_deadlines" : "stall";
+    } else if (r.code == FaultCode::SensorOutOfRange && r.limit >= 0 &&
+               static_cast<std::size_t>(r.limit) < sensors.size()) {
+      j["signal"] = sensors[static_cast<std::size_t>(r.limit)];
     } else if (r.limit >= 0) {
       j["limit"] = r.limit;
     }

@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -40,6 +41,15 @@ enum class FaultCode : std::uint8_t {
   LinkLost = 4,     ///< device reported ReadStatus::Lost
   NonFinite = 5,    ///< the controller produced NaN/inf
   Watchdog = 6,     ///< missed deadlines / stall (raised by the real-time loop)
+  /// The controlled stop did not reach its safe state within safety.stop_timeout_s: escalated
+  /// to the rig's "motors off" safe state (Rig::linkLostCommands). Escalates a latched fault.
+  StopTimeout = 7,
+  /// A STOP (or a second SIGINT/SIGTERM) during the controlled stop: escalated at once to motors
+  /// off, as for StopTimeout.
+  StopEscalated = 8,
+  /// A sensor reading beyond its physical range (physical_ranges.h): the measurement cannot be
+  /// trusted, so no closed-loop stop either — motors off at once.
+  SensorOutOfRange = 9,
 };
 const char* toString(FaultCode code);
 
@@ -90,6 +100,13 @@ class SafetySupervisor {
   /// already latched (the first cause is the one that counts).
   bool latch(FaultCode code, std::int64_t limit, std::uint64_t tick, double t, double value,
              double bound) noexcept;
+  /// Escalation of the latched fault while Stopping (StopTimeout, StopEscalated): records a new
+  /// trip with `code` and `detail` (a sensor index, or -1; value / bound: for StopTimeout the
+  /// stop's duration and the timeout, s),
+  /// which becomes fault(); the state stays Stopping until noteSafeReached(). False, changing
+  /// nothing, unless Stopping.
+  bool escalate(FaultCode code, std::int64_t detail, std::uint64_t tick, double t, double value,
+                double bound) noexcept;
   /// Rig::updateSafeStop returned true (Stopping -> Safe). Idempotent.
   void noteSafeReached(std::uint64_t tick, double t) noexcept;
   /// Clears the latch (Safe -> Normal). False, changing nothing, unless in the safe state.
@@ -109,8 +126,10 @@ class SafetySupervisor {
   std::size_t tripCount() const noexcept { return tripCount_; }
   std::size_t tripTotal() const noexcept { return tripTotal_; }
   const TripRecord& trip(std::size_t i) const noexcept { return trips_[i]; }
-  /// [{ "fault", "limit"?, "signal"?, "tick", "t", "value", "bound", "safe_at", "reset" }]
-  nlohmann::json tripsJson() const;
+  /// [{ "fault", "limit"?, "signal"?, "tick", "t", "value", "bound", "safe_at", "reset" }];
+  /// `signal` names the sensor of a sensor_out_of_range trip when `sensors` (DeviceLayout
+  /// sensor names) is given.
+  nlohmann::json tripsJson(const std::vector<std::string>& sensors = {}) const;
 
  private:
   std::vector<LimitSpec> limits_;

@@ -24,12 +24,15 @@ enum Sig : std::size_t {
 }  // namespace
 
 Ecp750Rig::Ecp750Rig() {
-  layout_.sensors = {{"q1", "rad", "rotor angle (encoder 1)"},
+  // Physical ranges (physical_ranges.h): q2, w1, w2 from their software limits; the unlimited
+  // rotor and base angles at 24 h at twice the widest speed limit (1.7e7 rad) with margin; the
+  // base rate at what the rotor's momentum can give the base (JD w1 / J2 ~ 80 rad/s) with margin.
+  layout_.sensors = {{"q1", "rad", "rotor angle (encoder 1)", 1e8},
                      {"q2", "rad", "gimbal C angle (encoder 2)"},
-                     {"q4", "rad", "base A angle eta (encoder 4)"},
+                     {"q4", "rad", "base A angle eta (encoder 4)", 1e8},
                      {"w1", "rad/s", "rotor rate"},
                      {"w2", "rad/s", "gimbal rate"},
-                     {"w4", "rad/s", "base rate"}};
+                     {"w4", "rad/s", "base rate", 200.0}};
   layout_.actuators = {{"T1", "N*m", "rotor motor torque"},
                        {"T2", "N*m", "gimbal motor torque"}};
   for (const auto& c : layout_.sensors) signals_.add(c.name, c.unit, c.description);
@@ -54,9 +57,9 @@ Ecp750Rig::Ecp750Rig() {
       {"hold", "PD hold at (q1, q2); a missing set-point holds the current position", {"q1", "q2"}},
       {"home", "Step 0: drive q2 then q1 to 0 by bang-bang, eta unchanged", {}},
       {"phase_loop", "one geometric-phase rectangle; a planned from the measured eta if not given",
-       {"b", "a"}},
+       {"b", "a"}, {6.4, 1e8}},  // b: a gimbal angle (as q2), a: a rotor angle (as q1)
       {"multi_loop", "rectangles re-planned after each loop until |eta| < controller.eta_tolerance",
-       {"b"}},
+       {"b"}, {6.4}},
   };
 }
 

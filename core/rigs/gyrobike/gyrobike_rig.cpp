@@ -43,10 +43,13 @@ constexpr double kRestWheelFraction = 0.05;
 GyrobikeRig::GyrobikeRig() {
   layout_.sensors = {
       {"phi", "rad", "roll angle of the body about the ground line (IMU)"},
-      {"phi_dot", "rad/s", "roll rate (IMU gyro)"},
+      // Physical ranges (physical_ranges.h): phi, alpha, alpha_dot from their software limits;
+      // the roll rate at a MEMS gyro's 2000 deg/s full scale, the wheel at twice the widest
+      // plant.wheel_speed_rpm (10000 rpm).
+      {"phi_dot", "rad/s", "roll rate (IMU gyro)", 35.0},
       {"alpha", "rad", "gimbal (cage) angle from the gimbal encoder"},
       {"alpha_dot", "rad/s", "gimbal rate from the servo tachometer (gearbox output side)"},
-      {"Omega", "rad/s", "wheel speed relative to the cage (wheel motor)"},
+      {"Omega", "rad/s", "wheel speed relative to the cage (wheel motor)", 2100.0},
   };
   layout_.actuators = {
       {"alpha_dot_cmd", "rad/s", "gimbal-rate set-point of the servo"},
@@ -75,7 +78,7 @@ GyrobikeRig::GyrobikeRig() {
       {"balance",
        "release the cradle once the wheel is at speed and balance with controller.mode "
        "(pd | lqr | off = gimbal locked, the vehicle falls)",
-       {"phi_ref"}},
+       {"phi_ref"}, {3.0}},  // a roll angle: phi's range
       {"spinup", "latch the cradle, centre the gimbal and run the wheel to nominal speed", {}},
   };
 }

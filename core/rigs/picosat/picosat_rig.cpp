@@ -66,10 +66,13 @@ PicosatRig::PicosatRig() : layout_(PicosatSimDevice::layout()) {
   }
   modes_ = {
       {"hold", "hold the attitude at mode entry", {}},
+      // Set-point ranges (physical_ranges.h): attitude angles within two turns, gimbal rates as
+      // the delta_dot sensors (twice the widest limits.gimbal_rate), the AMBS flags 0/1.
       {"slew", "slew to the absolute z-y-x attitude (yaw, pitch, roll in rad)",
-       {"yaw", "pitch", "roll"}},
+       {"yaw", "pitch", "roll"}, {4 * M_PI, 4 * M_PI, 4 * M_PI}},
       {"idle", "gimbal rates commanded to zero, attitude free", {}},
-      {"gimbal_rate", "open-loop gimbal rates (rad/s)", {"rate1", "rate2", "rate3", "rate4"}},
+      {"gimbal_rate", "open-loop gimbal rates (rad/s)", {"rate1", "rate2", "rate3", "rate4"},
+       {200.0, 200.0, 200.0, 200.0}},
       {"gimbal_position",
        "PI position loop per gimbal on encoder counts (set-points delta1..4 in rad; missing: "
        "hold the current angle); gains gimbal_loop.Kc, .Ti, .b",
@@ -78,7 +81,7 @@ PicosatRig::PicosatRig() : layout_(PicosatSimDevice::layout()) {
        "AMBS: accumulate the centre-of-mass least squares; hold = 1 (default) holds the attitude "
        "at entry with the CMGs, 0 lets the platform swing with the gimbals held; reset = 1 "
        "discards the data gathered so far",
-       {"hold", "reset"}},
+       {"hold", "reset"}, {1.0, 1.0}},
       {"ambs_balance",
        "AMBS: move the masses to cancel the estimated offset (only its observable part when a "
        "component is unobservable), attitude held",

@@ -37,12 +37,16 @@ PicosatSimDevice::~PicosatSimDevice() = default;
 
 DeviceLayout PicosatSimDevice::layout() {
   DeviceLayout l;
-  for (int i = 0; i < 4; ++i) l.sensors.push_back({kSensorNames[i], "", "attitude quaternion"});
+  // Physical ranges (physical_ranges.h): a unit quaternion's components with margin for an
+  // unnormalised estimate; rates from their software limits; gimbals turn without stops (24 h at
+  // twice the widest rate limit, with margin); the masses within twice the widest ambs.stroke_m.
+  for (int i = 0; i < 4; ++i) l.sensors.push_back({kSensorNames[i], "", "attitude quaternion", 1.5});
   for (int i = 4; i < 7; ++i) l.sensors.push_back({kSensorNames[i], "rad/s", "body rate"});
-  for (int i = 7; i < 11; ++i) l.sensors.push_back({kSensorNames[i], "rad", "gimbal angle"});
+  for (int i = 7; i < 11; ++i) l.sensors.push_back({kSensorNames[i], "rad", "gimbal angle", 1e8});
   for (int i = 11; i < 15; ++i) l.sensors.push_back({kSensorNames[i], "rad/s", "gimbal rate"});
   for (int j = 15; j < 18; ++j) {
-    l.sensors.push_back({kSensorNames[j], "m", "AMBS mass position along its arm from nominal"});
+    l.sensors.push_back(
+        {kSensorNames[j], "m", "AMBS mass position along its arm from nominal", 1.0});
   }
   for (int i = 1; i <= 4; ++i) {
     l.actuators.push_back({"delta_dot_cmd" + std::to_string(i), "rad/s", "gimbal rate command"});
