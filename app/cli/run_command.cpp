@@ -38,11 +38,21 @@ void addRunCommand(CLI::App& root, CommandContext& context) {
   cmd->add_option("--runs-dir", options->runsDir,
                   "Runs directory (implies --log; default $XDG_DATA_HOME/cmglab/runs or "
                   "~/.local/share/cmglab/runs)");
-  cmd->add_option("--max-missed", options->maxMissedDeadlines,
+  // Read signed and range-checked here: an unsigned option would take "-1" as 2^64 - 1.
+  auto maxMissed = std::make_shared<long long>(static_cast<long long>(options->maxMissedDeadlines));
+  cmd->add_option("--max-missed", *maxMissed,
                   "Watchdog: abort after more than N consecutive missed deadlines (--realtime)")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            return !text.empty() && text[0] == '-'
+                       ? "value " + text + " is negative (a count of missed deadlines, 0 or more)"
+                       : std::string();
+          },
+          "N >= 0"))
       ->capture_default_str();
   cmd->add_option("--rt-priority", options->rtPriority,
                   "--realtime: SCHED_FIFO priority to try for the control thread (0: none)")
+      ->check(CLI::Range(0, 99))
       ->capture_default_str();
   cmd->add_option("--stall-timeout", options->stallTimeout_s,
                   "Watchdog: abort when two ticks are further apart than this, s (--realtime)")
@@ -50,7 +60,12 @@ void addRunCommand(CLI::App& root, CommandContext& context) {
   cmd->add_option("--summary", *summaryPath, "Write the JSON summary to FILE, or - for stdout");
   cmd->add_flag("--realtime", options->realtime,
                 "Pace the control loop in real time (default: as fast as possible, deterministic)");
-  cmd->callback([options, summaryPath, &context]() {
+  cmd->callback([cmd, options, summaryPath, maxMissed, &context]() {
+    options->maxMissedDeadlines = static_cast<std::uint64_t>(*maxMissed);
+    // An empty --runs-dir would silently mean the default directory (or, before, nothing).
+    if (cmd->count("--runs-dir") > 0 && options->runsDir.empty())
+      throw core::InputError("--runs-dir '': empty path (give a directory, or leave the option "
+                             "out for the default)");
     const core::RunOutcome outcome = core::runHeadless(*options);
     const std::string text = outcome.summary.dump(2);
     if (*summaryPath == "-") {

@@ -12,6 +12,8 @@
 #include "core/common/errors.h"
 #include "core/common/resource_paths.h"
 #include "core/params/parameter_registry.h"
+#include "core/rig/physical_ranges.h"
+#include "core/rigs/rig_catalog.h"
 #include "core/rigs/picosat/picosat_params.h"
 #include "core/rigs/picosat/pyramid_geometry.h"
 #include "core/rigs/picosat/steering_law.h"
@@ -75,6 +77,21 @@ void runSteer(const SteerOptions& o) {
   if (!std::isfinite(o.time)) throw core::InputError("steer: --time is not a finite number");
   const std::vector<double> d = parseList(o.gimbals, 4, "--gimbals");
   const std::vector<double> t = parseList(o.torque, 3, "--torque");
+  {
+    // The gimbal angles' physical range is the picosat's delta sensors' (physical_ranges.h):
+    // 1e308 degrees is not an angle a gimbal can be at, and would come back as null numbers.
+    const auto rig = core::makeRig("picosat");
+    for (std::size_t i = 0; i < 4; ++i) {
+      const std::string name = "delta" + std::to_string(i + 1);
+      const double range = core::sensorRange(*rig, params, name).value_or(HUGE_VAL);
+      if (std::fabs(d[i] * M_PI / 180.0) > range) {
+        throw core::InputError("steer: --gimbals '" + o.gimbals + "': D" + std::to_string(i + 1) +
+                               " = " + core::formatNumber(d[i]) +
+                               " deg is outside the physical range of " + name + " (|" + name +
+                               "| <= " + core::formatNumber(range * 180.0 / M_PI) + " deg)");
+      }
+    }
+  }
   const double h = params.value("cmg.h");
   const PyramidGeometry geo(params.value("cmg.beta_deg") * M_PI / 180.0);
   const Vector4 delta(d[0] * M_PI / 180.0, d[1] * M_PI / 180.0, d[2] * M_PI / 180.0,
@@ -90,6 +107,16 @@ void runSteer(const SteerOptions& o) {
   SteeringResult r;
   SteeringLaw(sp).compute(abar, b, o.time, r);
   const Eigen::Vector3d produced = -(abar * r.rates) * scale;
+  // Finite inputs can still overflow (a torque of 1e308): a result with null numbers in it is
+  // not an answer, so say which inputs gave it instead of exiting 0.
+  const Eigen::Vector3d error = produced - tau;
+  const bool finite = r.rates.allFinite() && produced.allFinite() && r.singularValues.allFinite() &&
+                      std::isfinite(error.norm()) && std::isfinite(r.detAAT) &&
+                      std::isfinite(r.lambda);
+  if (!finite) {
+    throw core::InputError("steer: --gimbals '" + o.gimbals + "' --torque '" + o.torque +
+                           "': the steering law gives non-finite results (torque too large?)");
+  }
   nlohmann::json j;
   j["law"] = toString(*law);
   j["gimbal_rates"] = vec(r.rates);
