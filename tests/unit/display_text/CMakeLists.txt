@@ -1,0 +1,3 @@
+cmglab_add_gtest(display_text_test
+  SOURCES display_text_test.cpp
+  LIBS cmg_core)
