@@ -45,3 +45,4 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/app/rig_emulator/main.cpp)
   # Beside `cmglab` at the top of the build tree.
   set_target_properties(cmglab-rig PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()
+add_subdirectory(firmware)  # reference firmware library (C99), devices/firmware/README.md

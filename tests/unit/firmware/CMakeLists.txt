@@ -1,0 +1,25 @@
+# The reference firmware library (devices/firmware): its own C test, the checked-in schema headers
+# against the host's schemas, and the whole folder built standalone with clang
+# -fsanitize=address,undefined (-std=c99 -Wall -Wextra -Werror -pedantic) running that C test.
+if(NOT TARGET cmgfw)
+  return()
+endif()
+set(cmgfw_dir ${PROJECT_SOURCE_DIR}/devices/firmware)
+add_test(NAME firmware_library_unit_test COMMAND $<TARGET_FILE:cmgfw_unit_test>)
+set_tests_properties(firmware_library_unit_test PROPERTIES LABELS unit TIMEOUT 60)
+foreach(rig ecp750 gyrobike picosat)
+  add_test(NAME firmware_schema_header_${rig}_matches_the_host_schema
+           COMMAND $<TARGET_FILE:cmglab-fw-schema> --rig ${rig}
+                   --wire ${CMGLAB_RESOURCE_DIR}/rigs/${rig}.wire.json
+                   --check ${cmgfw_dir}/cmgfw_schema_${rig}.h)
+  set_tests_properties(firmware_schema_header_${rig}_matches_the_host_schema
+                       PROPERTIES LABELS unit TIMEOUT 60)
+endforeach()
+find_program(CMGFW_CLANG clang)
+if(CMGFW_CLANG)
+  add_test(NAME firmware_library_passes_its_test_under_clang_asan_ubsan
+           COMMAND ${CMAKE_COMMAND} -DSOURCE=${cmgfw_dir} -DBUILD=${CMAKE_BINARY_DIR}/firmware-asan
+                   -DCLANG=${CMGFW_CLANG} -P ${cmgfw_dir}/tools/sanitize_check.cmake)
+  set_tests_properties(firmware_library_passes_its_test_under_clang_asan_ubsan
+                       PROPERTIES LABELS unit TIMEOUT 300)
+endif()
