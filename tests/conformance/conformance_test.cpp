@@ -1,0 +1,326 @@
+// Device conformance (issue 13, item 12): the same checks run against two device programs —
+// `cmgfw-test-device` (the reference firmware library devices/firmware built natively) and
+// `cmglab-rig` (the project's emulator) — for every rig, over TCP and over a pty, through the real
+// `cmglab run --device ...`. So the emulator and the reference firmware cannot drift apart: a
+// behaviour one of them changes shows up as a failing check for that program.
+//
+// Checks: the handshake (the host reports the device's firmware, the host's own schema hash and
+// the negotiated period), a short sequence (every step runs, the link is clean, commands and
+// telemetry flow), an outage (the firmware watchdog trips inside the outage, the motors are off,
+// the run ends faulted), a foreign schema hash (refused at hello, exit 2) and corrupted frames
+// (counted by the host, the run still completes).
+//
+// Both programs take the same options and print "listening on URL", then on SIGTERM one JSON line
+// {"firmware"|"emulator": {...}} with the same counter names. Processes are bounded by deadlines
+// and killed on timeout; TCP binds 127.0.0.1 on an ephemeral port.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <ostream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "devices/protocol/wire_schema.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+/// Control rate of the runs: 200 Hz is a light load on a shared CI machine; the ECP at 1 kHz, since
+/// its simulated twin (the emulator) refuses a 5 ms step (friction not resolved).
+double rateHz(const std::string& rig) { return rig == "ecp750" ? 1000.0 : 200.0; }
+
+std::string env(const char* name) {
+  const char* v = std::getenv(name);
+  return v ? v : "";
+}
+
+struct Child {
+  pid_t pid = -1;
+  int out = -1;
+};
+
+Child spawn(const std::vector<std::string>& args, const std::string& logFile, bool pipeStdout) {
+  int fds[2] = {-1, -1};
+  if (pipeStdout && ::pipe(fds) != 0) return {};
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int log = ::open(logFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(log, 2);
+    ::dup2(pipeStdout ? fds[1] : log, 1);
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  if (pipeStdout) ::close(fds[1]);
+  return {pid, pipeStdout ? fds[0] : -1};
+}
+
+std::string readUntil(int fd, const std::string& needle, double timeout_s, std::string text = "") {
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
+  char buf[4096];
+  while (text.find(needle) == std::string::npos && std::chrono::steady_clock::now() < deadline) {
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, 50) <= 0) continue;
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n <= 0) break;
+    text.append(buf, static_cast<std::size_t>(n));
+  }
+  return text;
+}
+
+int waitFor(pid_t pid, double timeout_s) {
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
+  int status = 0;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (::waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, &status, 0);
+  return -1;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct Case {
+  const char* program;    ///< "firmware" (cmgfw-test-device) or "emulator" (cmglab-rig)
+  const char* rig;
+  const char* transport;  ///< "tcp" or "pty"
+};
+
+std::string caseName(const ::testing::TestParamInfo<Case>& info) {
+  return std::string(info.param.program) + "_" + info.param.rig + "_" + info.param.transport;
+}
+
+// Readable parameters in `ctest -N` (gtest would print the struct's bytes).
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.program << " " << c.rig << " over " << c.transport;
+}
+
+/// One device program, started with the conformance options common to both programs.
+struct DeviceProgram {
+  Child child;
+  std::string url;
+  std::string stdoutText;
+  std::string log;
+
+  DeviceProgram(const Case& c, const std::vector<std::string>& extra, const std::string& tag) {
+    log = (fs::temp_directory_path() / ("cmglab-conformance-" + tag + "-device.log")).string();
+    const std::string bin =
+        std::string(c.program) == "firmware" ? env("CMGFW_DEVICE_BIN") : env("CMGLAB_RIG_BIN");
+    std::vector<std::string> args = {bin, "--rig", c.rig};
+    if (std::string(c.transport) == "pty") args.push_back("--pty");
+    args.insert(args.end(), extra.begin(), extra.end());
+    child = spawn(args, log, true);
+    stdoutText = readUntil(child.out, "\n", 10.0);
+    const auto at = stdoutText.find("listening on ");
+    if (at != std::string::npos) {
+      url = stdoutText.substr(at + 13);
+      url = url.substr(0, url.find('\n'));
+    }
+  }
+  /// The URL the host uses: a 300 ms link watchdog (far below the outages, above the stalls a
+  /// loaded CI machine produces).
+  std::string hostUrl() const {
+    return url + (url.rfind("serial://", 0) == 0 ? "?baud=115200&watchdog_ms=300" : "?watchdog_ms=300");
+  }
+  /// SIGTERM, then the counters of its final JSON line (the inner object).
+  Json finish() {
+    ::kill(child.pid, SIGTERM);
+    stdoutText = readUntil(child.out, "}}", 5.0, stdoutText);
+    waitFor(child.pid, 5.0);
+    ::close(child.out);
+    child.pid = -1;
+    for (const char* key : {"{\"firmware\"", "{\"emulator\""}) {
+      const auto at = stdoutText.find(key);
+      if (at != std::string::npos) {
+        const Json j = Json::parse(stdoutText.substr(at, stdoutText.find('\n', at) - at));
+        return j.begin().value();
+      }
+    }
+    return Json::object();
+  }
+  ~DeviceProgram() {
+    if (child.pid > 0) {
+      ::kill(child.pid, SIGKILL);
+      ::waitpid(child.pid, nullptr, 0);
+    }
+  }
+};
+
+struct RunResult {
+  int exitCode = -1;
+  Json summary;
+  std::string output;
+};
+
+RunResult runCmglab(const Case& c, const std::string& device, const std::string& tag,
+                    std::vector<std::string> extra = {}) {
+  const auto dir = fs::temp_directory_path();
+  const std::string summary = (dir / ("cmglab-conformance-" + tag + "-summary.json")).string();
+  const std::string log = (dir / ("cmglab-conformance-" + tag + "-run.log")).string();
+  fs::remove(summary);
+  const std::string sequence = env("CMGLAB_CONFORMANCE_DIR") + "/sequences/" + c.rig + ".json";
+  // The loop's own deadline watchdog is widened: these runs test the link, beside CPU-heavy tests.
+  std::vector<std::string> args = {env("CMGLAB_BIN"), "run", "--rig", c.rig, "--device", device,
+                                   "--sequence", sequence, "--realtime",
+                                   "--rate", std::to_string(static_cast<int>(rateHz(c.rig))),
+                                   "--summary", summary, "--max-missed", "5000",
+                                   "--stall-timeout", "5"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  const Child child = spawn(args, log, false);
+  RunResult r;
+  r.exitCode = waitFor(child.pid, 90.0);
+  r.output = slurp(log);
+  if (fs::exists(summary)) r.summary = Json::parse(slurp(summary));
+  return r;
+}
+
+std::string tagOf(const Case& c, const char* check) {
+  return std::string(check) + "-" + c.program + "-" + c.rig + "-" + c.transport;
+}
+
+class DeviceConformance : public ::testing::TestWithParam<Case> {};
+
+TEST_P(DeviceConformance, HandshakeReportsTheFirmwareTheHostsSchemaHashAndTheRequestedPeriod) {
+  const Case c = GetParam();
+  DeviceProgram device(c, {}, tagOf(c, "handshake"));
+  ASSERT_FALSE(device.url.empty()) << device.stdoutText << slurp(device.log);
+  const auto r = runCmglab(c, device.hostUrl(), tagOf(c, "handshake"));
+  const Json counters = device.finish();
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  char hash[32];
+  std::snprintf(hash, sizeof hash, "schema 0x%08x",
+                static_cast<unsigned>(cmg::devices::wireSchemaFor(c.rig).hash()));
+  const auto connected = r.output.find("connected (");
+  ASSERT_NE(connected, std::string::npos) << r.output;
+  const std::string line = r.output.substr(connected, r.output.find('\n', connected) - connected);
+  EXPECT_NE(line.find(hash), std::string::npos) << line;
+  const std::string period =
+      "frame period " + std::to_string(static_cast<int>(1e6 / rateHz(c.rig))) + " us";
+  EXPECT_NE(line.find(period), std::string::npos) << line;
+  EXPECT_NE(line.find(std::string(c.program) == "firmware" ? "firmware 'cmgfw-test-device"
+                                                            : "firmware 'cmglab-rig"),
+            std::string::npos)
+      << line;
+  EXPECT_EQ(counters.value("hellos_refused", -1), 0) << counters.dump();
+  EXPECT_EQ(counters.value("rx_crc_errors", -1), 0) << counters.dump();
+  EXPECT_EQ(counters.value("rx_resyncs", -1), 0) << counters.dump();
+}
+
+TEST_P(DeviceConformance, ShortSequenceRunsEveryStepWithCommandsAndTelemetryOnACleanLink) {
+  const Case c = GetParam();
+  DeviceProgram device(c, {}, tagOf(c, "sequence"));
+  ASSERT_FALSE(device.url.empty()) << device.stdoutText << slurp(device.log);
+  const auto r = runCmglab(c, device.hostUrl(), tagOf(c, "sequence"));
+  const Json counters = device.finish();
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  ASSERT_TRUE(r.summary.contains("link")) << r.output;
+  EXPECT_EQ(r.summary.value("status", ""), "completed") << r.summary.dump(1);
+  ASSERT_EQ(r.summary["steps"].size(), 2u) << r.summary["steps"].dump(1);
+  for (const auto& s : r.summary["steps"]) EXPECT_EQ(s.value("status", ""), "completed") << s.dump();
+  const double simTime = r.summary.value("sim_time_s", 0.0);
+  EXPECT_GE(simTime, 2.5);
+  const auto& link = r.summary["link"];
+  EXPECT_EQ(link.value("crc_errors", -1), 0) << link.dump();
+  EXPECT_EQ(link.value("resyncs", -1), 0) << link.dump();
+  EXPECT_EQ(link.value("sequence_gaps", -1), 0) << link.dump();
+  // Telemetry every frame period and commands at least once per control tick reached the other
+  // side (half the nominal count: a loaded machine can stall either process).
+  const double rate = rateHz(c.rig);
+  EXPECT_GT(link.value("frames_received", 0), 0.5 * rate * simTime) << link.dump();
+  EXPECT_GT(counters.value("commands_received", 0), 0.5 * rate * simTime) << counters.dump();
+  EXPECT_GE(counters.value("telemetry_sent", 0), link.value("frames_received", 0) / 2)
+      << counters.dump();
+  EXPECT_EQ(counters.value("rx_crc_errors", -1), 0) << counters.dump();
+  EXPECT_EQ(counters.value("rx_resyncs", -1), 0) << counters.dump();
+}
+
+TEST_P(DeviceConformance, OutageTripsTheFirmwareWatchdogStopsTheMotorsAndFaultsTheRun) {
+  const Case c = GetParam();
+  // Silent both ways from 3 s to 4.5 s of the device's clock; the run lasts long enough to meet it.
+  DeviceProgram device(c, {"--outage-every", "3", "--outage-for", "1.5"}, tagOf(c, "outage"));
+  ASSERT_FALSE(device.url.empty()) << device.stdoutText << slurp(device.log);
+  const auto r = runCmglab(c, device.hostUrl(), tagOf(c, "outage"), {"--duration", "8"});
+  const Json counters = device.finish();
+  EXPECT_EQ(r.exitCode, 1) << r.output;
+  EXPECT_EQ(r.summary.value("status", ""), "aborted") << r.summary.dump(1);
+  // Today the host faults on the lost link; with the host watching the firmware watchdog bit
+  // (issue 13 item 1) the fault may be `firmware_watchdog` instead. Never `completed`.
+  const std::string fault = r.summary.value("fault", "");
+  EXPECT_TRUE(fault == "link_lost" || fault == "firmware_watchdog") << r.summary.dump(1);
+  ASSERT_GE(counters.value("watchdog_trips", 0), 1) << counters.dump();
+  bool tripInOutage = false;
+  for (const auto& t : counters["watchdog_trip_times"])
+    tripInOutage |= t.get<double>() >= 3.0 && t.get<double>() < 4.5;
+  EXPECT_TRUE(tripInOutage) << counters.dump();
+  EXPECT_GT(counters.value("outage_frames", 0), 0) << counters.dump();
+  for (const auto& v : counters["held_commands"]) EXPECT_EQ(v.get<double>(), 0.0) << counters.dump();
+}
+
+TEST_P(DeviceConformance, ForeignSchemaHashIsRefusedAtHelloWithExitStatus2) {
+  const Case c = GetParam();
+  DeviceProgram device(c, {"--schema-salt", "rev-b"}, tagOf(c, "schema"));
+  ASSERT_FALSE(device.url.empty()) << device.stdoutText << slurp(device.log);
+  const auto r = runCmglab(c, device.hostUrl(), tagOf(c, "schema"));
+  const Json counters = device.finish();
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("schema hash mismatch"), std::string::npos) << r.output;
+  EXPECT_GE(counters.value("hellos_refused", 0), 1) << counters.dump();
+  EXPECT_EQ(counters.value("commands_received", -1), 0) << counters.dump();
+}
+
+TEST_P(DeviceConformance, CorruptedFramesAreCountedByTheHostAndTheRunStillCompletes) {
+  const Case c = GetParam();
+  DeviceProgram device(c, {"--corrupt", "0.05", "--seed", "7"}, tagOf(c, "corrupt"));
+  ASSERT_FALSE(device.url.empty()) << device.stdoutText << slurp(device.log);
+  const auto r = runCmglab(c, device.hostUrl(), tagOf(c, "corrupt"));
+  const Json counters = device.finish();
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  ASSERT_TRUE(r.summary.contains("link")) << r.output;
+  const auto& link = r.summary["link"];
+  const long rejected = link.value("crc_errors", 0L) + link.value("resyncs", 0L);
+  const long corrupted = counters.value("corrupted", 0L);
+  EXPECT_GT(corrupted, 0) << counters.dump();
+  EXPECT_GT(rejected, 0) << link.dump();
+  // One changed byte rejects at most the two blocks it touches (a byte turned into a delimiter).
+  EXPECT_LE(rejected, 2 * corrupted) << link.dump() << counters.dump();
+  EXPECT_GT(link.value("sequence_gaps", 0), 0) << link.dump();
+}
+
+std::vector<Case> allCases() {
+  std::vector<Case> cases;
+  for (const char* program : {"firmware", "emulator"})
+    for (const char* rig : {"ecp750", "gyrobike", "picosat"})
+      for (const char* transport : {"tcp", "pty"}) cases.push_back({program, rig, transport});
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(Programs, DeviceConformance, ::testing::ValuesIn(allCases()), caseName);
+
+}  // namespace
