@@ -55,3 +55,27 @@ seeds['garbage'] = bytes(range(1, 200)) + b'\x00\x00' + seeds['command_ecp750']
 for name, data in seeds.items():
     with open(os.path.join(here, name), 'wb') as f:
         f.write(b'\x07' + data)  # chunk size 8
+
+# Whole host sessions for the C device state machine (fuzz_c_decoder.cpp): Hello with the rig's
+# real schema hash (from the generated firmware header), Start, commands, a timed heartbeat, a
+# second Hello mid-stream. The first byte also picks the rig there: byte // 64 = 0, 1, 2.
+import re
+def fnv1a(text):
+    h = 2166136261
+    for c in text.encode():
+        h = ((h ^ c) * 16777619) & 0xFFFFFFFF
+    return h
+firmware = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'devices', 'firmware')
+sizes = {'i32': 4, 'i16': 2, 'u16': 2, 'u8': 1}
+for index, rig in enumerate(['ecp750', 'gyrobike', 'picosat']):
+    header = open(os.path.join(firmware, 'cmgfw_schema_%s.h' % rig)).read()
+    canonical = re.search(r'_CANONICAL \\\n  "([^"]+)"', header).group(1)
+    command_size = sum(sizes[t] for t in re.findall(r'/(\w+)', canonical.split(';cmd')[1]))
+    hello = struct.pack('<IIIB', fnv1a(canonical), 10, 1000, 0) + s(rig)
+    session = (frame(1, 0, 10, hello) + frame(4, 1, 20, b'\x01') +
+               frame(7, 2, 30, bytes(range(1, command_size + 1))) +
+               frame(5, 3, 40, struct.pack('<I', 40)) +
+               frame(7, 4, 50, bytes(command_size)) + frame(1, 5, 60, hello) +
+               frame(4, 6, 70, b'\x00') + frame(7, 7, 80, b'\xff' * command_size))
+    with open(os.path.join(here, 'device_session_' + rig), 'wb') as f:
+        f.write(bytes([index * 64 + 7]) + session)
