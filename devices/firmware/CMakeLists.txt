@@ -61,8 +61,14 @@ cmgfw_strict_c(cmgfw_examples)
 add_executable(cmgfw_unit_test tests/cmgfw_unit_test.c)
 target_link_libraries(cmgfw_unit_test PRIVATE cmgfw)
 cmgfw_strict_c(cmgfw_unit_test)
+# The worked examples on a fake board (examples_test provides the board_* hooks).
+add_executable(cmgfw_examples_test tests/cmgfw_examples_test.c examples/ecp750.c
+               examples/gyrobike.c examples/picosat.c)
+target_link_libraries(cmgfw_examples_test PRIVATE cmgfw)
+cmgfw_strict_c(cmgfw_examples_test)
 if(cmgfw_standalone)
   add_test(NAME firmware_library_unit_test COMMAND cmgfw_unit_test)
+  add_test(NAME firmware_examples_test COMMAND cmgfw_examples_test)
   return()
 endif()
 
