@@ -123,8 +123,17 @@ static void tx(void* user, const uint8_t* bytes, size_t size) {
       off += (size_t)n;
     } else if (n < 0 && errno == EINTR) {
       continue;
+    } else if (n < 0 && errno == EAGAIN && off > 0) {
+      /* Part of the frame is out: finish it (a torn frame would cost the host a resync), but
+       * never wait long for a reader that is gone. */
+      fd_set wr;
+      struct timeval tv = {0, 100000};
+      FD_ZERO(&wr);
+      FD_SET(d->fd, &wr);
+      if (select(d->fd + 1, NULL, &wr, NULL, &tv) <= 0) return;
     } else {
-      return; /* full (nobody reads the pty) or broken: drop the frame, as cmglab-rig does */
+      ++d->dropped; /* full (nobody reads the pty) or broken: drop the frame whole */
+      return;
     }
   }
 }

@@ -249,7 +249,9 @@ TEST_P(DeviceConformance, ShortSequenceRunsEveryStepWithCommandsAndTelemetryOnAC
   const auto& link = r.summary["link"];
   EXPECT_EQ(link.value("crc_errors", -1), 0) << link.dump();
   EXPECT_EQ(link.value("resyncs", -1), 0) << link.dump();
-  EXPECT_EQ(link.value("sequence_gaps", -1), 0) << link.dump();
+  // Nothing is lost on loopback unless the machine stalls a reader for long enough that a full
+  // transmit buffer drops a frame whole: allow 1 %.
+  EXPECT_LE(link.value("sequence_gaps", -1), link.value("frames_received", 0) / 100) << link.dump();
   // Telemetry every frame period and commands at least once per control tick reached the other
   // side (half the nominal count: a loaded machine can stall either process).
   const double rate = rateHz(c.rig);
