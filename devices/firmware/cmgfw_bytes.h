@@ -9,7 +9,9 @@
 #include <stddef.h>
 #include <stdint.h>
 
-static inline void cmgfw_put_u8(uint8_t* p, uint8_t v) { p[0] = v; }
+static inline void cmgfw_put_u8(uint8_t* p, uint8_t v) {
+  p[0] = v;
+}
 static inline void cmgfw_put_u16(uint8_t* p, uint16_t v) {
   p[0] = (uint8_t)(v & 0xFFu);
   p[1] = (uint8_t)(v >> 8);
@@ -22,10 +24,16 @@ static inline void cmgfw_put_u32(uint8_t* p, uint32_t v) {
 }
 /* Two's complement on the wire; the conversions below are exact on every C99 target that has
  * the exact-width types. */
-static inline void cmgfw_put_i16(uint8_t* p, int16_t v) { cmgfw_put_u16(p, (uint16_t)v); }
-static inline void cmgfw_put_i32(uint8_t* p, int32_t v) { cmgfw_put_u32(p, (uint32_t)v); }
+static inline void cmgfw_put_i16(uint8_t* p, int16_t v) {
+  cmgfw_put_u16(p, (uint16_t)v);
+}
+static inline void cmgfw_put_i32(uint8_t* p, int32_t v) {
+  cmgfw_put_u32(p, (uint32_t)v);
+}
 
-static inline uint8_t cmgfw_get_u8(const uint8_t* p) { return p[0]; }
+static inline uint8_t cmgfw_get_u8(const uint8_t* p) {
+  return p[0];
+}
 static inline uint16_t cmgfw_get_u16(const uint8_t* p) {
   return (uint16_t)((uint16_t)p[0] | (uint16_t)((uint16_t)p[1] << 8));
 }

@@ -30,10 +30,10 @@ long cmgfw_cobs_decode(const uint8_t* in, size_t size, uint8_t* out, size_t capa
 /* Incremental encoder: stuff bytes one at a time straight into the output buffer, so a frame can
  * be built from its header, payload and CRC without first copying them together. */
 typedef struct cmgfw_cobs_encoder {
-  uint8_t* out;     /* output buffer, CMGFW_COBS_MAX_ENCODED(total input) bytes */
-  size_t write;     /* next output position */
-  size_t code_pos;  /* where the current block's code byte goes */
-  uint8_t code;     /* distance to the next zero or block end */
+  uint8_t* out;    /* output buffer, CMGFW_COBS_MAX_ENCODED(total input) bytes */
+  size_t write;    /* next output position */
+  size_t code_pos; /* where the current block's code byte goes */
+  uint8_t code;    /* distance to the next zero or block end */
 } cmgfw_cobs_encoder;
 
 void cmgfw_cobs_encoder_begin(cmgfw_cobs_encoder* e, uint8_t* out);

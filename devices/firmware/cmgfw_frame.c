@@ -65,7 +65,8 @@ static int finish_block(cmgfw_decoder* d, cmgfw_frame* frame) {
   }
   size = (size_t)len;
   payload_size = cmgfw_get_u16(d->buf + 8);
-  if (payload_size > CMGFW_MAX_PAYLOAD || CMGFW_HEADER_SIZE + payload_size + CMGFW_CRC_SIZE != size) {
+  if (payload_size > CMGFW_MAX_PAYLOAD ||
+      CMGFW_HEADER_SIZE + payload_size + CMGFW_CRC_SIZE != size) {
     ++d->counters.resyncs;
     return 0;
   }

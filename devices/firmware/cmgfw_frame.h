@@ -40,15 +40,15 @@ extern "C" {
 #define CMGFW_MAX_WIRE_FRAME (CMGFW_COBS_MAX_ENCODED(CMGFW_MAX_FRAME) + 1u) /* 497 */
 
 typedef enum cmgfw_message_type {
-  CMGFW_MSG_HELLO = 1,           /* host -> device */
-  CMGFW_MSG_HELLO_ACK = 2,       /* device -> host */
-  CMGFW_MSG_REJECT = 3,          /* device -> host */
-  CMGFW_MSG_START = 4,           /* host -> device */
-  CMGFW_MSG_HEARTBEAT = 5,       /* both ways */
-  CMGFW_MSG_TELEMETRY = 6,       /* device -> host */
-  CMGFW_MSG_COMMAND = 7,         /* host -> device */
-  CMGFW_MSG_SET_INITIAL = 8,     /* host -> emulator only */
-  CMGFW_MSG_SET_INITIAL_ACK = 9  /* emulator -> host only */
+  CMGFW_MSG_HELLO = 1,          /* host -> device */
+  CMGFW_MSG_HELLO_ACK = 2,      /* device -> host */
+  CMGFW_MSG_REJECT = 3,         /* device -> host */
+  CMGFW_MSG_START = 4,          /* host -> device */
+  CMGFW_MSG_HEARTBEAT = 5,      /* both ways */
+  CMGFW_MSG_TELEMETRY = 6,      /* device -> host */
+  CMGFW_MSG_COMMAND = 7,        /* host -> device */
+  CMGFW_MSG_SET_INITIAL = 8,    /* host -> emulator only */
+  CMGFW_MSG_SET_INITIAL_ACK = 9 /* emulator -> host only */
 } cmgfw_message_type;
 
 /* A decoded, CRC-checked frame. `payload` points into the decoder's buffer and stays valid until
@@ -74,7 +74,7 @@ typedef struct cmgfw_decoder_counters {
   uint32_t resyncs;        /* malformed or over-long data discarded */
   uint32_t version_errors; /* CRC-valid frames of another protocol version */
   uint8_t last_foreign_version;
-  uint32_t bytes;          /* bytes pushed */
+  uint32_t bytes; /* bytes pushed */
 } cmgfw_decoder_counters;
 
 typedef struct cmgfw_decoder {

@@ -48,11 +48,13 @@ static int same_text(const uint8_t* bytes, const char* text, size_t n) {
   return 1;
 }
 
-static uint32_t device_time(const cmgfw_link* link) { return link->now_us - link->epoch_us; }
+static uint32_t device_time(const cmgfw_link* link) {
+  return link->now_us - link->epoch_us;
+}
 
 static void send(cmgfw_link* link, uint8_t type, const uint8_t* payload, size_t size) {
-  const size_t n = cmgfw_frame_encode(type, link->tx_sequence, device_time(link), payload, size,
-                                      link->tx_buf);
+  const size_t n =
+      cmgfw_frame_encode(type, link->tx_sequence, device_time(link), payload, size, link->tx_buf);
   if (n == 0) return;
   ++link->tx_sequence;
   ++link->counters.frames_sent;
@@ -66,7 +68,9 @@ static void idle_heartbeat(cmgfw_link* link) {
     send(link, CMGFW_MSG_HEARTBEAT, NULL, 0);
 }
 
-static void stop_motors(cmgfw_link* link) { link->config.on_stop(link->config.user); }
+static void stop_motors(cmgfw_link* link) {
+  link->config.on_stop(link->config.user);
+}
 
 /* Reject payload: u8 code, u32 device schema hash, str reason (the reason is built in place). */
 static void send_reject(cmgfw_link* link, uint8_t code, text_buf* reason) {
@@ -218,17 +222,28 @@ void cmgfw_link_init(cmgfw_link* link, const cmgfw_link_config* config) {
   link->command_seen = 0;
 }
 
-void cmgfw_link_set_schema_hash(cmgfw_link* link, uint32_t hash) { link->schema_hash = hash; }
+void cmgfw_link_set_schema_hash(cmgfw_link* link, uint32_t hash) {
+  link->schema_hash = hash;
+}
 
 void cmgfw_on_rx_byte(cmgfw_link* link, uint8_t byte) {
   cmgfw_frame f;
   if (!cmgfw_decoder_push(&link->decoder, byte, &f)) return;
   switch (f.type) {
-    case CMGFW_MSG_HELLO: on_hello(link, &f); break;
-    case CMGFW_MSG_START: on_start(link, &f); break;
-    case CMGFW_MSG_COMMAND: on_command(link, &f); break;
-    case CMGFW_MSG_HEARTBEAT: on_heartbeat(link, &f); break;
-    default: break; /* SetInitial (emulator only) and unknown types: ignored */
+    case CMGFW_MSG_HELLO:
+      on_hello(link, &f);
+      break;
+    case CMGFW_MSG_START:
+      on_start(link, &f);
+      break;
+    case CMGFW_MSG_COMMAND:
+      on_command(link, &f);
+      break;
+    case CMGFW_MSG_HEARTBEAT:
+      on_heartbeat(link, &f);
+      break;
+    default:
+      break; /* SetInitial (emulator only) and unknown types: ignored */
   }
 }
 

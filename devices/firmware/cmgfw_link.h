@@ -76,20 +76,20 @@ typedef void (*cmgfw_sample_fn)(void* user, uint8_t* fields);
 typedef void (*cmgfw_start_fn)(void* user, uint8_t reset);
 
 typedef struct cmgfw_link_config {
-  const cmgfw_schema* schema; /* cmgfw_<rig>_schema() from schemas/cmgfw_schema_<rig>.h */
-  const char* firmware;       /* free text in HelloAck, e.g. "ecp-box 1.2 (cmgfw)" */
-  uint32_t frame_period_us;   /* 0: the host's request, clamped as below */
-  uint32_t min_period_us;     /* 0: 500 */
-  uint32_t max_period_us;     /* 0: 100000 */
-  uint32_t watchdog_us;       /* 0: 100000 (what the host assumes unless failsafe_ms= says) */
-  uint8_t capabilities;       /* HelloAck flags; 0 for real hardware */
-  cmgfw_tx_fn tx;             /* required */
+  const cmgfw_schema* schema;  /* cmgfw_<rig>_schema() from schemas/cmgfw_schema_<rig>.h */
+  const char* firmware;        /* free text in HelloAck, e.g. "ecp-box 1.2 (cmgfw)" */
+  uint32_t frame_period_us;    /* 0: the host's request, clamped as below */
+  uint32_t min_period_us;      /* 0: 500 */
+  uint32_t max_period_us;      /* 0: 100000 */
+  uint32_t watchdog_us;        /* 0: 100000 (what the host assumes unless failsafe_ms= says) */
+  uint8_t capabilities;        /* HelloAck flags; 0 for real hardware */
+  cmgfw_tx_fn tx;              /* required */
   cmgfw_command_fn on_command; /* required: payload is command_size bytes, unpack it with the
                                   generated cmgfw_<rig>_unpack_command */
-  cmgfw_stop_fn on_stop;      /* required: motors to zero */
-  cmgfw_sample_fn sample;     /* required: write telemetry_size bytes (generated pack) */
-  cmgfw_start_fn on_start;    /* optional: Start received (reset = 1: first of a run) */
-  void* user;                 /* passed to every callback */
+  cmgfw_stop_fn on_stop;       /* required: motors to zero */
+  cmgfw_sample_fn sample;      /* required: write telemetry_size bytes (generated pack) */
+  cmgfw_start_fn on_start;     /* optional: Start received (reset = 1: first of a run) */
+  void* user;                  /* passed to every callback */
 } cmgfw_link_config;
 
 typedef struct cmgfw_link_counters {
@@ -107,17 +107,17 @@ typedef struct cmgfw_link {
   cmgfw_decoder decoder;
   cmgfw_watchdog watchdog;
   cmgfw_link_counters counters;
-  uint32_t now_us;        /* latest poll time */
-  uint32_t epoch_us;      /* first time seen: device timestamps count from here */
-  uint32_t period_us;     /* 0 until chosen */
-  uint32_t next_due_us;   /* next telemetry deadline */
+  uint32_t now_us;      /* latest poll time */
+  uint32_t epoch_us;    /* first time seen: device timestamps count from here */
+  uint32_t period_us;   /* 0 until chosen */
+  uint32_t next_due_us; /* next telemetry deadline */
   uint32_t last_send_us;
   uint16_t tx_sequence;
   uint8_t has_time;
   uint8_t sent_any;
-  uint8_t started;        /* a Start has been received (the plant runs) */
-  uint8_t streaming;      /* Telemetry flows (until a new Hello or a disconnect) */
-  uint8_t command_seen;   /* status bit 1 */
+  uint8_t started;      /* a Start has been received (the plant runs) */
+  uint8_t streaming;    /* Telemetry flows (until a new Hello or a disconnect) */
+  uint8_t command_seen; /* status bit 1 */
   uint8_t tx_buf[CMGFW_MAX_WIRE_FRAME];
   uint8_t payload[CMGFW_MAX_PAYLOAD];
 } cmgfw_link;

@@ -14,9 +14,9 @@ extern "C" {
 #endif
 
 typedef struct cmgfw_schema {
-  const char* rig;         /* "ecp750": the host's Hello must name this rig */
-  uint32_t hash;           /* FNV-1a 32 of `canonical`, exchanged at Hello */
-  const char* canonical;   /* "cmglab-wire/1;rig=...;tm:name/type...;cmd:..." */
+  const char* rig;          /* "ecp750": the host's Hello must name this rig */
+  uint32_t hash;            /* FNV-1a 32 of `canonical`, exchanged at Hello */
+  const char* canonical;    /* "cmglab-wire/1;rig=...;tm:name/type...;cmd:..." */
   uint8_t telemetry_fields; /* fields after the status byte (HelloAck reports this) */
   uint8_t command_fields;
   uint16_t telemetry_size; /* bytes of the fields, without the status byte */

@@ -42,9 +42,9 @@
 typedef struct device {
   const cmgfw_schema* schema;
   cmgfw_link link;
-  int fd;          /* the connection (TCP socket or pty master), -1 when none */
-  int listen_fd;   /* TCP */
-  int pty_slave;   /* held open so the master never sees a hang-up */
+  int fd;        /* the connection (TCP socket or pty master), -1 when none */
+  int listen_fd; /* TCP */
+  int pty_slave; /* held open so the master never sees a hang-up */
   int quiet;
   double start_s;
   double outage_every, outage_for, corrupt, drop;
@@ -76,7 +76,9 @@ static uint32_t now_us(const device* d) {
   return (uint32_t)(unsigned long long)((now_s() - d->start_s) * 1e6);
 }
 
-static double since_start(const device* d) { return now_s() - d->start_s; }
+static double since_start(const device* d) {
+  return now_s() - d->start_s;
+}
 
 static double uniform01(device* d) { /* xorshift64* */
   d->rng ^= d->rng >> 12;
@@ -145,10 +147,22 @@ static void on_command(void* user, const uint8_t* payload, size_t size) {
   (void)size; /* the link checked it against the schema */
   for (i = 0; i < d->schema->command_fields; ++i) {
     switch (d->command_types[i]) {
-      case 0: d->held[i] = cmgfw_get_i32(payload + off); off += 4; break;
-      case 1: d->held[i] = cmgfw_get_i16(payload + off); off += 2; break;
-      case 2: d->held[i] = cmgfw_get_u16(payload + off); off += 2; break;
-      default: d->held[i] = cmgfw_get_u8(payload + off); off += 1; break;
+      case 0:
+        d->held[i] = cmgfw_get_i32(payload + off);
+        off += 4;
+        break;
+      case 1:
+        d->held[i] = cmgfw_get_i16(payload + off);
+        off += 2;
+        break;
+      case 2:
+        d->held[i] = cmgfw_get_u16(payload + off);
+        off += 2;
+        break;
+      default:
+        d->held[i] = cmgfw_get_u8(payload + off);
+        off += 1;
+        break;
     }
   }
 }
@@ -178,7 +192,9 @@ static void parse_command_types(device* d) {
 
 /* ---- transports ---- */
 
-static void set_nonblocking(int fd) { fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK); }
+static void set_nonblocking(int fd) {
+  fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK);
+}
 
 static void make_raw(int fd) {
   struct termios t;
@@ -266,21 +282,23 @@ static void print_report(device* d, const char* rig) {
   const cmgfw_link_counters* c = &d->link.counters;
   const cmgfw_decoder_counters* r = &d->link.decoder.counters;
   int i;
-  printf("{\"firmware\": {\"rig\": \"%s\", \"frames_sent\": %lu, \"telemetry_sent\": %lu, "
-         "\"commands_received\": %lu, \"hellos_refused\": %lu, \"bad_payloads\": %lu, "
-         "\"watchdog_trips\": %lu, \"watchdog_tripped\": %s, \"watchdog_trip_times\": [",
-         rig, (unsigned long)c->frames_sent, (unsigned long)c->telemetry_sent,
-         (unsigned long)c->commands_received, (unsigned long)c->hellos_refused,
-         (unsigned long)c->bad_payloads, (unsigned long)d->link.watchdog.trips,
-         d->link.watchdog.tripped ? "true" : "false");
+  printf(
+      "{\"firmware\": {\"rig\": \"%s\", \"frames_sent\": %lu, \"telemetry_sent\": %lu, "
+      "\"commands_received\": %lu, \"hellos_refused\": %lu, \"bad_payloads\": %lu, "
+      "\"watchdog_trips\": %lu, \"watchdog_tripped\": %s, \"watchdog_trip_times\": [",
+      rig, (unsigned long)c->frames_sent, (unsigned long)c->telemetry_sent,
+      (unsigned long)c->commands_received, (unsigned long)c->hellos_refused,
+      (unsigned long)c->bad_payloads, (unsigned long)d->link.watchdog.trips,
+      d->link.watchdog.tripped ? "true" : "false");
   for (i = 0; i < d->trip_count; ++i) printf("%s%.6f", i ? ", " : "", d->trip_times[i]);
   printf("], \"held_commands\": [");
   for (i = 0; i < d->schema->command_fields; ++i) printf("%s%ld", i ? ", " : "", (long)d->held[i]);
-  printf("], \"rx_frames\": %lu, \"rx_crc_errors\": %lu, \"rx_resyncs\": %lu, "
-         "\"dropped\": %lu, \"corrupted\": %lu, \"outage_frames\": %lu, \"connections\": %lu, "
-         "\"disconnects\": %lu}}\n",
-         (unsigned long)r->frames, (unsigned long)r->crc_errors, (unsigned long)r->resyncs,
-         d->dropped, d->corrupted, d->outage_frames, d->connections, d->disconnects);
+  printf(
+      "], \"rx_frames\": %lu, \"rx_crc_errors\": %lu, \"rx_resyncs\": %lu, "
+      "\"dropped\": %lu, \"corrupted\": %lu, \"outage_frames\": %lu, \"connections\": %lu, "
+      "\"disconnects\": %lu}}\n",
+      (unsigned long)r->frames, (unsigned long)r->crc_errors, (unsigned long)r->resyncs, d->dropped,
+      d->corrupted, d->outage_frames, d->connections, d->disconnects);
   fflush(stdout);
 }
 
@@ -314,27 +332,49 @@ int main(int argc, char** argv) {
   for (i = 1; i < argc; ++i) {
     const char* a = argv[i];
     const char* v = i + 1 < argc ? argv[i + 1] : NULL;
-    if (strcmp(a, "--pty") == 0) { pty = 1; continue; }
-    if (strcmp(a, "--quiet") == 0) { d.quiet = 1; continue; }
-    if (strcmp(a, "--rig") == 0 && v) rig = v;
-    else if (strcmp(a, "--listen") == 0 && v) listen_url = v;
-    else if (strcmp(a, "--schema-salt") == 0 && v) salt = v;
-    else if (strcmp(a, "--watchdog") == 0) { if (!parse_double(v, 1, 60000, &watchdog_ms)) return bad_input("--watchdog (ms)", v); }
-    else if (strcmp(a, "--period") == 0) { if (!parse_double(v, 0, 100, &period_ms)) return bad_input("--period (ms)", v); }
-    else if (strcmp(a, "--outage-every") == 0) { if (!parse_double(v, 0, 1e6, &d.outage_every)) return bad_input("--outage-every (s)", v); }
-    else if (strcmp(a, "--outage-for") == 0) { if (!parse_double(v, 0, 1e6, &d.outage_for)) return bad_input("--outage-for (s)", v); }
-    else if (strcmp(a, "--corrupt") == 0) { if (!parse_double(v, 0, 1, &d.corrupt)) return bad_input("--corrupt", v); }
-    else if (strcmp(a, "--drop") == 0) { if (!parse_double(v, 0, 1, &d.drop)) return bad_input("--drop", v); }
-    else if (strcmp(a, "--seed") == 0) { if (!parse_double(v, 0, 1e15, &seed)) return bad_input("--seed", v); }
-    else if (strcmp(a, "--duration") == 0) { if (!parse_double(v, 0, 1e6, &duration)) return bad_input("--duration (s)", v); }
-    else return bad_input("unknown option", a);
+    if (strcmp(a, "--pty") == 0) {
+      pty = 1;
+      continue;
+    }
+    if (strcmp(a, "--quiet") == 0) {
+      d.quiet = 1;
+      continue;
+    }
+    if (strcmp(a, "--rig") == 0 && v)
+      rig = v;
+    else if (strcmp(a, "--listen") == 0 && v)
+      listen_url = v;
+    else if (strcmp(a, "--schema-salt") == 0 && v)
+      salt = v;
+    else if (strcmp(a, "--watchdog") == 0) {
+      if (!parse_double(v, 1, 60000, &watchdog_ms)) return bad_input("--watchdog (ms)", v);
+    } else if (strcmp(a, "--period") == 0) {
+      if (!parse_double(v, 0, 100, &period_ms)) return bad_input("--period (ms)", v);
+    } else if (strcmp(a, "--outage-every") == 0) {
+      if (!parse_double(v, 0, 1e6, &d.outage_every)) return bad_input("--outage-every (s)", v);
+    } else if (strcmp(a, "--outage-for") == 0) {
+      if (!parse_double(v, 0, 1e6, &d.outage_for)) return bad_input("--outage-for (s)", v);
+    } else if (strcmp(a, "--corrupt") == 0) {
+      if (!parse_double(v, 0, 1, &d.corrupt)) return bad_input("--corrupt", v);
+    } else if (strcmp(a, "--drop") == 0) {
+      if (!parse_double(v, 0, 1, &d.drop)) return bad_input("--drop", v);
+    } else if (strcmp(a, "--seed") == 0) {
+      if (!parse_double(v, 0, 1e15, &seed)) return bad_input("--seed", v);
+    } else if (strcmp(a, "--duration") == 0) {
+      if (!parse_double(v, 0, 1e6, &duration)) return bad_input("--duration (s)", v);
+    } else
+      return bad_input("unknown option", a);
     ++i;
   }
   if (!rig) return bad_input("--rig is required (ecp750, gyrobike, picosat), got", "");
-  if (strcmp(rig, "ecp750") == 0) d.schema = cmgfw_ecp750_schema();
-  else if (strcmp(rig, "gyrobike") == 0) d.schema = cmgfw_gyrobike_schema();
-  else if (strcmp(rig, "picosat") == 0) d.schema = cmgfw_picosat_schema();
-  else return bad_input("--rig: no schema for rig", rig);
+  if (strcmp(rig, "ecp750") == 0)
+    d.schema = cmgfw_ecp750_schema();
+  else if (strcmp(rig, "gyrobike") == 0)
+    d.schema = cmgfw_gyrobike_schema();
+  else if (strcmp(rig, "picosat") == 0)
+    d.schema = cmgfw_picosat_schema();
+  else
+    return bad_input("--rig: no schema for rig", rig);
   if (d.outage_every > 0 && d.outage_for >= d.outage_every)
     return bad_input("--outage-for must be shorter than --outage-every, got", argv[0]);
   d.rng = (uint64_t)seed * 0x9E3779B97F4A7C15ull + 1;
@@ -354,8 +394,8 @@ int main(int argc, char** argv) {
   cmgfw_link_init(&d.link, &config);
   /* A foreign firmware, as cmglab-rig --schema-salt: FNV-1a over the canonical text + salt. */
   if (salt)
-    cmgfw_link_set_schema_hash(&d.link,
-                               cmgfw_fnv1a32(cmgfw_fnv1a32(2166136261u, d.schema->canonical), salt));
+    cmgfw_link_set_schema_hash(
+        &d.link, cmgfw_fnv1a32(cmgfw_fnv1a32(2166136261u, d.schema->canonical), salt));
 
   d.start_s = now_s();
   if ((pty ? open_pty(&d, url, sizeof url) : open_tcp(&d, listen_url, url, sizeof url)) != 0)
@@ -376,8 +416,14 @@ int main(int argc, char** argv) {
     const double t = since_start(&d);
     if (duration > 0 && t >= duration) break;
     FD_ZERO(&rd);
-    if (d.listen_fd >= 0) { FD_SET(d.listen_fd, &rd); maxfd = d.listen_fd; }
-    if (d.fd >= 0) { FD_SET(d.fd, &rd); if (d.fd > maxfd) maxfd = d.fd; }
+    if (d.listen_fd >= 0) {
+      FD_SET(d.listen_fd, &rd);
+      maxfd = d.listen_fd;
+    }
+    if (d.fd >= 0) {
+      FD_SET(d.fd, &rd);
+      if (d.fd > maxfd) maxfd = d.fd;
+    }
     if (d.link.streaming) { /* wake for the next telemetry deadline */
       const int32_t due = (int32_t)(d.link.next_due_us - now_us(&d));
       wait_us = due <= 0 ? 0u : (uint32_t)due < wait_us ? (uint32_t)due : wait_us;

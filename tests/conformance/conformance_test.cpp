@@ -43,7 +43,9 @@ using Json = nlohmann::json;
 
 /// Control rate of the runs: 200 Hz is a light load on a shared CI machine; the ECP at 1 kHz, since
 /// its simulated twin (the emulator) refuses a 5 ms step (friction not resolved).
-double rateHz(const std::string& rig) { return rig == "ecp750" ? 1000.0 : 200.0; }
+double rateHz(const std::string& rig) {
+  return rig == "ecp750" ? 1000.0 : 200.0;
+}
 
 std::string env(const char* name) {
   const char* v = std::getenv(name);
@@ -74,8 +76,8 @@ Child spawn(const std::vector<std::string>& args, const std::string& logFile, bo
 }
 
 std::string readUntil(int fd, const std::string& needle, double timeout_s, std::string text = "") {
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
   char buf[4096];
   while (text.find(needle) == std::string::npos && std::chrono::steady_clock::now() < deadline) {
     pollfd p{fd, POLLIN, 0};
@@ -88,11 +90,12 @@ std::string readUntil(int fd, const std::string& needle, double timeout_s, std::
 }
 
 int waitFor(pid_t pid, double timeout_s) {
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
   int status = 0;
   while (std::chrono::steady_clock::now() < deadline) {
-    if (::waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    if (::waitpid(pid, &status, WNOHANG) == pid)
+      return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   ::kill(pid, SIGKILL);
@@ -108,7 +111,7 @@ std::string slurp(const std::string& path) {
 }
 
 struct Case {
-  const char* program;    ///< "firmware" (cmgfw-test-device) or "emulator" (cmglab-rig)
+  const char* program;  ///< "firmware" (cmgfw-test-device) or "emulator" (cmglab-rig)
   const char* rig;
   const char* transport;  ///< "tcp" or "pty"
 };
@@ -147,7 +150,8 @@ struct DeviceProgram {
   /// The URL the host uses: a 300 ms link watchdog (far below the outages, above the stalls a
   /// loaded CI machine produces).
   std::string hostUrl() const {
-    return url + (url.rfind("serial://", 0) == 0 ? "?baud=115200&watchdog_ms=300" : "?watchdog_ms=300");
+    return url +
+           (url.rfind("serial://", 0) == 0 ? "?baud=115200&watchdog_ms=300" : "?watchdog_ms=300");
   }
   /// SIGTERM, then the counters of its final JSON line (the inner object).
   Json finish() {
@@ -187,11 +191,23 @@ RunResult runCmglab(const Case& c, const std::string& device, const std::string&
   fs::remove(summary);
   const std::string sequence = env("CMGLAB_CONFORMANCE_DIR") + "/sequences/" + c.rig + ".json";
   // The loop's own deadline watchdog is widened: these runs test the link, beside CPU-heavy tests.
-  std::vector<std::string> args = {env("CMGLAB_BIN"), "run", "--rig", c.rig, "--device", device,
-                                   "--sequence", sequence, "--realtime",
-                                   "--rate", std::to_string(static_cast<int>(rateHz(c.rig))),
-                                   "--summary", summary, "--max-missed", "5000",
-                                   "--stall-timeout", "5"};
+  std::vector<std::string> args = {env("CMGLAB_BIN"),
+                                   "run",
+                                   "--rig",
+                                   c.rig,
+                                   "--device",
+                                   device,
+                                   "--sequence",
+                                   sequence,
+                                   "--realtime",
+                                   "--rate",
+                                   std::to_string(static_cast<int>(rateHz(c.rig))),
+                                   "--summary",
+                                   summary,
+                                   "--max-missed",
+                                   "5000",
+                                   "--stall-timeout",
+                                   "5"};
   args.insert(args.end(), extra.begin(), extra.end());
   const Child child = spawn(args, log, false);
   RunResult r;
@@ -225,7 +241,7 @@ TEST_P(DeviceConformance, HandshakeReportsTheFirmwareTheHostsSchemaHashAndTheReq
       "frame period " + std::to_string(static_cast<int>(1e6 / rateHz(c.rig))) + " us";
   EXPECT_NE(line.find(period), std::string::npos) << line;
   EXPECT_NE(line.find(std::string(c.program) == "firmware" ? "firmware 'cmgfw-test-device"
-                                                            : "firmware 'cmglab-rig"),
+                                                           : "firmware 'cmglab-rig"),
             std::string::npos)
       << line;
   EXPECT_EQ(counters.value("hellos_refused", -1), 0) << counters.dump();
@@ -243,7 +259,8 @@ TEST_P(DeviceConformance, ShortSequenceRunsEveryStepWithCommandsAndTelemetryOnAC
   ASSERT_TRUE(r.summary.contains("link")) << r.output;
   EXPECT_EQ(r.summary.value("status", ""), "completed") << r.summary.dump(1);
   ASSERT_EQ(r.summary["steps"].size(), 2u) << r.summary["steps"].dump(1);
-  for (const auto& s : r.summary["steps"]) EXPECT_EQ(s.value("status", ""), "completed") << s.dump();
+  for (const auto& s : r.summary["steps"])
+    EXPECT_EQ(s.value("status", ""), "completed") << s.dump();
   const double simTime = r.summary.value("sim_time_s", 0.0);
   EXPECT_GE(simTime, 2.5);
   const auto& link = r.summary["link"];
@@ -282,7 +299,8 @@ TEST_P(DeviceConformance, OutageTripsTheFirmwareWatchdogStopsTheMotorsAndFaultsT
     tripInOutage |= t.get<double>() >= 3.0 && t.get<double>() < 4.5;
   EXPECT_TRUE(tripInOutage) << counters.dump();
   EXPECT_GT(counters.value("outage_frames", 0), 0) << counters.dump();
-  for (const auto& v : counters["held_commands"]) EXPECT_EQ(v.get<double>(), 0.0) << counters.dump();
+  for (const auto& v : counters["held_commands"])
+    EXPECT_EQ(v.get<double>(), 0.0) << counters.dump();
 }
 
 TEST_P(DeviceConformance, ForeignSchemaHashIsRefusedAtHelloWithExitStatus2) {

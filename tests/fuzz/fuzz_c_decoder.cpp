@@ -41,7 +41,8 @@ struct Seen {
   std::uint32_t timestamp;
   std::vector<std::uint8_t> payload;
   bool operator==(const Seen& o) const {
-    return type == o.type && sequence == o.sequence && timestamp == o.timestamp && payload == o.payload;
+    return type == o.type && sequence == o.sequence && timestamp == o.timestamp &&
+           payload == o.payload;
   }
 };
 
@@ -130,8 +131,11 @@ void onTx(void* user, const std::uint8_t* bytes, std::size_t size) {
         ok = d.hostSchema->unpackTelemetry(f.payload, f.payloadSize, status, raw) && status <= 3;
         break;
       }
-      case MessageType::Heartbeat: ok = f.payloadSize == 0 || f.payloadSize == 8; break;
-      default: ok = false;  // a device sends nothing else
+      case MessageType::Heartbeat:
+        ok = f.payloadSize == 0 || f.payloadSize == 8;
+        break;
+      default:
+        ok = false;  // a device sends nothing else
     }
     if (!ok) std::abort();
   });
@@ -141,7 +145,8 @@ void onTx(void* user, const std::uint8_t* bytes, std::size_t size) {
 void onCommand(void* user, const std::uint8_t* payload, std::size_t size) {
   Device& d = *static_cast<Device*>(user);
   std::int32_t raw[kMaxWireFields];
-  if (size != d.schema->command_size || !d.hostSchema->unpackCommand(payload, size, raw)) std::abort();
+  if (size != d.schema->command_size || !d.hostSchema->unpackCommand(payload, size, raw))
+    std::abort();
   ++d.commands;
 }
 

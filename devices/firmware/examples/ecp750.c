@@ -21,12 +21,12 @@
 #include "cmgfw_schema_ecp750.h"
 
 /* ---- provided by the board support of the lab ---- */
-uint32_t board_micros(void);                           /* free-running microsecond clock */
-int board_uart_read(uint8_t* byte);                    /* 1 when a received byte was waiting */
+uint32_t board_micros(void);        /* free-running microsecond clock */
+int board_uart_read(uint8_t* byte); /* 1 when a received byte was waiting */
 void board_uart_write(const uint8_t* bytes, size_t size);
-int32_t board_encoder_count(int axis);                 /* axis 1..4 */
-int32_t board_encoder_velocity(int axis);              /* axis 1, 2, 4: counts/s */
-void board_motor_dac(int motor, int16_t counts);       /* motor 1 rotor, 2 gimbal */
+int32_t board_encoder_count(int axis);           /* axis 1..4 */
+int32_t board_encoder_velocity(int axis);        /* axis 1, 2, 4: counts/s */
+void board_motor_dac(int motor, int16_t counts); /* motor 1 rotor, 2 gimbal */
 
 void ecp750_firmware_setup(void);
 void ecp750_firmware_loop(void);
@@ -69,7 +69,7 @@ void ecp750_firmware_setup(void) {
   cmgfw_link_config config = {0};
   config.schema = cmgfw_ecp750_schema();
   config.firmware = "ecp750 example (cmgfw)";
-  config.frame_period_us = 0; /* the host's request (cmglab run --rate 113 over a real line) */
+  config.frame_period_us = 0;  /* the host's request (cmglab run --rate 113 over a real line) */
   config.watchdog_us = 100000; /* what the host assumes (failsafe_ms=100) */
   config.tx = tx;
   config.on_command = on_command;

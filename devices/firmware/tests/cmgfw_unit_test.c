@@ -17,13 +17,13 @@
 
 static int g_failures = 0;
 static int g_checks = 0;
-#define CHECK(cond)                                                  \
-  do {                                                               \
-    ++g_checks;                                                      \
-    if (!(cond)) {                                                   \
-      ++g_failures;                                                  \
+#define CHECK(cond)                                                            \
+  do {                                                                         \
+    ++g_checks;                                                                \
+    if (!(cond)) {                                                             \
+      ++g_failures;                                                            \
       fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond); \
-    }                                                                \
+    }                                                                          \
   } while (0)
 
 /* ---- a fake board: frames the link sends, commands it applies ---- */
@@ -243,7 +243,8 @@ static void test_schemas(void) {
     c.release = 1;
     cmgfw_gyrobike_pack_command(&c, p);
     CHECK(cmgfw_gyrobike_unpack_command(p, sizeof p, &back) == 1);
-    CHECK(back.gimbal_rate_cmd == -1234 && back.wheel_speed_cmd == -2000000000 && back.release == 1);
+    CHECK(back.gimbal_rate_cmd == -1234 && back.wheel_speed_cmd == -2000000000 &&
+          back.release == 1);
     CHECK(cmgfw_gyrobike_unpack_command(p, sizeof p - 1, &back) == 0);
   }
 }
@@ -342,7 +343,8 @@ static void test_link(void) {
   CHECK(f.payload[0] == (CMGFW_STATUS_WATCHDOG_TRIPPED | CMGFW_STATUS_COMMAND_SEEN));
   feed_frame(&link, CMGFW_MSG_COMMAND, 10, p, 4);
   cmgfw_poll(&link, t += 500);
-  CHECK(sent_frame(&board, board.sent_count - 1, &f, &d) && f.payload[0] == CMGFW_STATUS_COMMAND_SEEN);
+  CHECK(sent_frame(&board, board.sent_count - 1, &f, &d) &&
+        f.payload[0] == CMGFW_STATUS_COMMAND_SEEN);
 
   /* the clock wraps: the watchdog still measures 100 ms */
   t = 0xFFFFFFFFu - 20000u;

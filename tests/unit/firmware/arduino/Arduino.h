@@ -10,7 +10,9 @@
 #define OUTPUT 1
 inline void pinMode(uint8_t, uint8_t) {}
 inline void digitalWrite(uint8_t, uint8_t) {}
-inline unsigned long micros() { return 0; }
+inline unsigned long micros() {
+  return 0;
+}
 
 struct HardwareSerialApi {
   void begin(unsigned long) {}
