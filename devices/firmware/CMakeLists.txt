@@ -67,8 +67,8 @@ add_executable(cmgfw_examples_test tests/cmgfw_examples_test.c examples/ecp750.c
 target_link_libraries(cmgfw_examples_test PRIVATE cmgfw)
 cmgfw_strict_c(cmgfw_examples_test)
 if(cmgfw_standalone)
-  add_test(NAME firmware_library_unit_test COMMAND cmgfw_unit_test)
-  add_test(NAME firmware_examples_test COMMAND cmgfw_examples_test)
+  add_test(NAME firmware_library_passes_its_c_unit_test COMMAND cmgfw_unit_test)
+  add_test(NAME firmware_worked_examples_carry_the_board_values_and_commands COMMAND cmgfw_examples_test)
   return()
 endif()
 

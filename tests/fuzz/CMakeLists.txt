@@ -2,7 +2,7 @@
 # (fuzz_decoder.cpp) and the reference firmware's C decoder and device state machine, compared
 # with the C++ one (fuzz_c_decoder.cpp, devices/firmware).
 #  - In the main build: each fuzz entry point is linked with a replay main and runs the corpus as
-#    the ctests `devices_fuzz_corpus_replay` and `devices_fuzz_c_decoder_corpus_replay`; with
+#    the ctests `devices_fuzz_corpus_replay` and `devices_fuzz_c_decoder_agrees_with_the_cpp_decoder_on_the_corpus`; with
 #    -DCMGLAB_FUZZ=ON and clang as the compiler the real libFuzzer targets `devices_fuzz_decoder`
 #    and `devices_fuzz_c_decoder` are built as well.
 #  - Standalone (tests/fuzz/run.sh): `cmake -S tests/fuzz -DCMAKE_CXX_COMPILER=clang++
@@ -72,7 +72,7 @@ if(NOT cmglab_fuzz_standalone)
                  ${fuzz_firmware_sources})
   target_include_directories(devices_fuzz_c_replay PRIVATE ${CMGLAB_ROOT} ${CMGLAB_ROOT}/devices/firmware)
   target_link_libraries(devices_fuzz_c_replay PRIVATE nlohmann_json::nlohmann_json)
-  add_test(NAME devices_fuzz_c_decoder_corpus_replay
+  add_test(NAME devices_fuzz_c_decoder_agrees_with_the_cpp_decoder_on_the_corpus
            COMMAND devices_fuzz_c_replay ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
-  set_tests_properties(devices_fuzz_c_decoder_corpus_replay PROPERTIES LABELS unit TIMEOUT 120)
+  set_tests_properties(devices_fuzz_c_decoder_agrees_with_the_cpp_decoder_on_the_corpus PROPERTIES LABELS unit TIMEOUT 120)
 endif()

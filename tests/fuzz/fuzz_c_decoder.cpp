@@ -9,7 +9,7 @@
 // report or a disagreement is a finding.
 //
 // Built with clang -fsanitize=fuzzer,address,undefined by tests/fuzz/run.sh; in the main build the
-// same entry point replays tests/fuzz/corpus as the test devices_fuzz_c_decoder_corpus_replay.
+// same entry point replays tests/fuzz/corpus as the test devices_fuzz_c_decoder_agrees_with_the_cpp_decoder_on_the_corpus.
 
 #include <cstddef>
 #include <cstdint>

@@ -5,8 +5,8 @@ if(NOT TARGET cmgfw)
   return()
 endif()
 set(cmgfw_dir ${PROJECT_SOURCE_DIR}/devices/firmware)
-add_test(NAME firmware_library_unit_test COMMAND $<TARGET_FILE:cmgfw_unit_test>)
-set_tests_properties(firmware_library_unit_test PROPERTIES LABELS unit TIMEOUT 60)
+add_test(NAME firmware_library_passes_its_c_unit_test COMMAND $<TARGET_FILE:cmgfw_unit_test>)
+set_tests_properties(firmware_library_passes_its_c_unit_test PROPERTIES LABELS unit TIMEOUT 60)
 add_test(NAME firmware_worked_examples_carry_the_board_values_and_commands
          COMMAND $<TARGET_FILE:cmgfw_examples_test>)
 set_tests_properties(firmware_worked_examples_carry_the_board_values_and_commands
