@@ -42,6 +42,10 @@ void ControlSession::configure() {
 
   const DeviceLayout& io = rig_->deviceLayout();
   sensors_.assign(io.sensors.size(), 0.0);
+  sensorSignal_.assign(io.sensors.size(), layout_.size());
+  for (std::size_t i = 0; i < io.sensors.size(); ++i) {
+    if (auto k = layout_.find(io.sensors[i].name)) sensorSignal_[i] = *k;
+  }
   actuators_.assign(io.actuators.size(), 0.0);
   signals_.assign(layout_.size(), 0.0);
   holdSetpoints_.assign(64, std::numeric_limits<double>::quiet_NaN());
@@ -223,6 +227,17 @@ void ControlSession::tick() noexcept {
   }
 
   double* sig = signals_.data();
+  // A sequence starts before the rig's update, so that the first tick already runs the first
+  // step's mode (with the hold mode's command first, "idle from t = 0" was not torque-free).
+  // Its entry conditions see this tick's measurement in the sensor signals; the rig's derived
+  // signals are still the previous tick's.
+  if (startRequested_ && sequence_ && !safety_.latched()) {
+    startRequested_ = false;
+    for (std::size_t i = 0; i < sensorSignal_.size(); ++i) {
+      if (sensorSignal_[i] < signals_.size()) sig[sensorSignal_[i]] = sensors_[i];
+    }
+    handle(sequenceRunner_.start(t, sig), t);
+  }
   if (!safety_.latched()) {
     rig_->update(in, actuators_.data(), sig);
     for (double a : actuators_) {

@@ -161,6 +161,9 @@ class ControlSession {
   std::size_t safetyStateIndex_ = 0;
   std::size_t safetyFaultIndex_ = 0;
   std::vector<double> sensors_;
+  // Signal slot of each sensor channel (layout size when the rig does not publish it): the
+  // sequence's first step is entered before the first rig update, on this tick's measurement.
+  std::vector<std::size_t> sensorSignal_;
   std::vector<double> actuators_;
   std::vector<double> signals_;
   std::vector<double> holdSetpoints_;

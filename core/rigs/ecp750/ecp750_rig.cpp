@@ -90,6 +90,7 @@ void Ecp750Rig::configure(const ParameterRegistry& params, double dt) {
   binding_.bind(params, "controller.tol.position", &gp_.tolPosition);
   binding_.bind(params, "controller.tol.rate", &gp_.tolRate);
   binding_.bind(params, "controller.tol.base_rate", &gp_.tolBaseRate);
+  binding_.bind(params, "controller.tol.settle_time", &gp_.tolSettleTime);
   binding_.bind(params, "controller.pd_band.position", &gp_.bandPosition);
   binding_.bind(params, "controller.pd_band.rate", &gp_.bandRate);
   binding_.bind(params, "controller.eta_tolerance", &gp_.etaTolerance);

@@ -36,6 +36,7 @@ void Ecp750SimDevice::configure(const ParameterRegistry& params, double controlP
   binding_.bind(params, "plant.friction.axis4.viscous", &friction_.axis4.viscous);
   binding_.bind(params, "plant.friction.velocity_band", &friction_.band);
   binding_.bind(params, "plant.substeps", &substeps_);
+  binding_.bind(params, "plant.max_step", &maxStep_);
   binding_.bind(params, "plant.torque_limit.T1", &torqueLimit1_);
   binding_.bind(params, "plant.torque_limit.T2", &torqueLimit2_);
   binding_.bind(params, "sensor.quantize", &quantizeOn_);
@@ -51,11 +52,23 @@ void Ecp750SimDevice::configure(const ParameterRegistry& params, double controlP
         << " make the mass matrix singular (need JD, ICD > 0 and J2 + min(0, J1 - JD) > 0)";
     throw ConfigError(msg.str());
   }
-  substeps_ = std::max(1.0, std::round(substeps_));
-  checkBand();
+  const std::string file = params.sourceFile().empty() ? std::string("(registry)")
+                                                        : params.sourceFile();
+  if (!(substeps_ >= 1.0) || substeps_ != std::floor(substeps_) || !std::isfinite(substeps_)) {
+    std::ostringstream msg;
+    msg << "ecp750 sim: " << file << ": plant.substeps = " << substeps_
+        << " is not a whole number >= 1 (the plant would never advance)";
+    throw InputError(msg.str());
+  }
+  if (!(maxStep_ > 0.0) || !std::isfinite(maxStep_)) {
+    std::ostringstream msg;
+    msg << "ecp750 sim: " << file << ": plant.max_step = " << maxStep_ << " s is not positive";
+    throw InputError(msg.str());
+  }
+  n_ = substepsNeeded();
 }
 
-void Ecp750SimDevice::checkBand() const {
+int Ecp750SimDevice::substepsNeeded() const noexcept {
   // Largest diagonal entries of M^-1 over q2 (each is monotone in sin^2 q2, so the extremes are
   // at sin^2 = 0 or 1): the friction mode of axis i has rate mu_c / band * (M^-1)_ii.
   const Ecp750Inertia& j = inertia_;
@@ -64,23 +77,17 @@ void Ecp750SimDevice::checkBand() const {
   const double m1 = std::max(inv11(0.0), inv11(1.0));
   const double m4 = std::max(inv44(0.0), inv44(1.0));
   const double m2 = 1.0 / j.ICD;
-  const double h = period_ / substeps_;
-  const double rates[3] = {friction_.axis1.coulomb / friction_.band * m1 +
-                               friction_.axis1.viscous * m1,
-                           friction_.axis2.coulomb / friction_.band * m2 +
-                               friction_.axis2.viscous * m2,
-                           friction_.axis4.coulomb / friction_.band * m4 +
-                               friction_.axis4.viscous * m4};
-  for (int axis = 0; axis < 3; ++axis) {
-    if (rates[axis] * h > kMaxStiffnessStep) {
-      std::ostringstream msg;
-      msg << "ecp750 sim: friction on axis " << (axis == 2 ? 4 : axis + 1) << " has a time constant "
-          << 1.0 / rates[axis] << " s that sub-step " << h
-          << " s does not resolve; raise plant.substeps (now " << substeps_
-          << ") or plant.friction.velocity_band (now " << friction_.band << " rad/s)";
-      throw ConfigError(msg.str());
-    }
+  const double band = std::max(friction_.band, 1e-12);
+  const double rates[3] = {(friction_.axis1.coulomb / band + friction_.axis1.viscous) * m1,
+                           (friction_.axis2.coulomb / band + friction_.axis2.viscous) * m2,
+                           (friction_.axis4.coulomb / band + friction_.axis4.viscous) * m4};
+  double n = std::max(substeps_, std::ceil(period_ / maxStep_ - 1e-9));
+  for (double rate : rates) {
+    if (std::isfinite(rate) && rate > 0.0) n = std::max(n, std::ceil(rate * period_ / kMaxStiffnessStep));
   }
+  // A bound that no sane set reaches (1e6 RK4 steps per tick); it keeps a live friction change
+  // with an absurd band from stalling the control thread for minutes.
+  return static_cast<int>(std::clamp(n, 1.0, 1e6));
 }
 
 void Ecp750SimDevice::setInitial(std::string_view signal, double value) {
@@ -159,7 +166,7 @@ void Ecp750SimDevice::write(double /*t*/, const double* actuators) noexcept {
 
 void Ecp750SimDevice::advance(double dt) noexcept {
   if (!(dt > 0.0)) return;
-  const int n = static_cast<int>(substeps_);
+  const int n = n_;
   const double h = dt / n;
   const Ecp750Inertia j = inertia_;
   const Ecp750Friction fr = friction_;
@@ -175,8 +182,9 @@ void Ecp750SimDevice::advance(double dt) noexcept {
 }
 
 void Ecp750SimDevice::onParameter(std::size_t index, double value) noexcept {
-  // plant.substeps is "live": false in the rig file, so a change never arrives here mid-run.
-  binding_.apply(index, value);
+  // plant.substeps and plant.max_step are "live": false in the rig file, so a change never
+  // arrives here mid-run; a friction change may need more sub-steps (no allocation here).
+  if (binding_.apply(index, value)) n_ = substepsNeeded();
 }
 
 void Ecp750SimDevice::describeSignals(SignalLayout& layout) const {

@@ -1,7 +1,7 @@
 #pragma once
 // Simulated twin of the ECP Model 750 CMG: the restricted 3-DOF plant (ecp750_model.h) with
 // Coulomb (tanh-smoothed) + viscous friction on axes 1, 2, 4, integrated with Boost.Odeint's
-// fixed-step runge_kutta4 in `plant.substeps` sub-steps per advance(dt); torque saturation on
+// fixed-step runge_kutta4 in n equal sub-steps per control period; torque saturation on
 // T1, T2 (`plant.torque_limit.*`); optional encoder quantisation (`sensor.quantize`).
 //
 // @system Ecp750SimDevice
@@ -16,6 +16,12 @@
 // rates are then the backward difference of quantised angles over the control period, low-pass
 // filtered with time constant `sensor.rate_filter_tau` (as a real encoder-only rig must do).
 // Without quantisation the device reports the exact state.
+//
+// Sub-steps: n = max(plant.substeps, ceil(period / plant.max_step), n_band), where n_band is the
+// least count that keeps the stiffest friction mode resolved (lambda * h <= 1.5, lambda =
+// mu_c / band * (M^-1)_ii + mu_v (M^-1)_ii on each axis). So any control rate in [1, 100000] Hz
+// runs (e.g. the ECP's own 113.12 Hz servo rate), and plant.substeps stays as an override that
+// can only make the integration finer. n is recomputed when a friction parameter changes live.
 //
 // Thread: lifecycle calls on the owning thread; read/write/advance/onParameter/fillSignals on
 // the control thread (no allocation, no locks, no exceptions).
@@ -37,8 +43,9 @@ class Ecp750SimDevice final : public SimDeviceBase {
   Ecp750SimDevice() = default;
 
   /// Reads plant.*, sensor.* parameters. Throws ConfigError when the inertias make the mass
-  /// matrix singular or the friction band is not resolved by the sub-step
-  /// (dt/substeps > 1.5 * band * M_eff / mu_c on any axis).
+  /// matrix singular; InputError naming the rig file, the field and the value when
+  /// plant.substeps is not a whole number >= 1 or plant.max_step is not positive (a rig file can
+  /// state any default; the registry only checks it against the file's own min/max).
   void configure(const ParameterRegistry& params, double controlPeriod_s) override;
   /// q1 q2 q4 (rad), w1 w2 w4 (rad/s). Throws InputError for any other name or a non-finite value.
   void setInitial(std::string_view signal, double value) override;
@@ -60,16 +67,20 @@ class Ecp750SimDevice final : public SimDeviceBase {
   const Ecp750Inertia& inertia() const { return inertia_; }
   /// Simulated time since activate(), s.
   double time() const { return t_; }
+  /// RK4 sub-steps per control period in use (see the header comment).
+  int substeps() const { return n_; }
 
  private:
-  void checkBand() const;
+  int substepsNeeded() const noexcept;
   void measure(double dt) noexcept;
   static double quantize(double angle, double countsPerRev) noexcept;
 
   ParamBinding binding_;
   Ecp750Inertia inertia_;
   Ecp750Friction friction_;
-  double substeps_ = 4.0;
+  double substeps_ = 1.0;  ///< plant.substeps (least count)
+  double maxStep_ = 5e-4;  ///< plant.max_step, s
+  int n_ = 2;              ///< sub-steps in use
   double torqueLimit1_ = 0.5, torqueLimit2_ = 0.5;
   double quantizeOn_ = 0.0;
   double counts1_ = 2000.0, gear1_ = 10.0 / 3.0, counts2_ = 24400.0, counts4_ = 16000.0;

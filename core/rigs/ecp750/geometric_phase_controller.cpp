@@ -90,6 +90,7 @@ void GeometricPhaseController::planLoop(const Ecp750State& measured) noexcept {
 
 void GeometricPhaseController::enterStage(Stage stage, const Ecp750State& measured) noexcept {
   stage_ = stage;
+  inBand_ = 0.0;
   switch (stage) {
     case Stage::Hold: seg_ = Segment{0, 0.0, 0.0}; leg_ = 0; break;
     case Stage::Home1: seg_ = Segment{2, measured[kQ1], 0.0}; leg_ = 0; break;
@@ -106,10 +107,19 @@ void GeometricPhaseController::enterStage(Stage stage, const Ecp750State& measur
   }
 }
 
-bool GeometricPhaseController::segmentReached(const Ecp750State& x) const noexcept {
+bool GeometricPhaseController::segmentReached(const Ecp750State& x) noexcept {
   const double tp = settings_.tolPosition, tr = settings_.tolRate;
-  return std::fabs(x[kQ1] - seg_.target1) < tp && std::fabs(x[kQ2] - seg_.target2) < tp &&
-         std::fabs(x[kW1]) < tr && std::fabs(x[kW2]) < tr;
+  const bool inPosition =
+      std::fabs(x[kQ1] - seg_.target1) < tp && std::fabs(x[kQ2] - seg_.target2) < tp;
+  if (!inPosition) {
+    inBand_ = 0.0;
+    return false;
+  }
+  inBand_ += settings_.dt;
+  if (std::fabs(x[kW1]) < tr && std::fabs(x[kW2]) < tr) return true;
+  // Half a tick of slack so that a settle time that is a whole number of periods is met on
+  // time whatever the rounding of the sum.
+  return settings_.tolSettleTime > 0.0 && inBand_ >= settings_.tolSettleTime - 0.5 * settings_.dt;
 }
 
 void GeometricPhaseController::onSegmentReached(const Ecp750State& x) noexcept {

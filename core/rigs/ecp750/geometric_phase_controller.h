@@ -17,8 +17,13 @@
 //                   After leg 4 the controller holds (0, 0) and waits until the base rate is
 //                   below tolBaseRate ("settling") so that eta has stopped before it is measured.
 //
-// Leg transition: both axes within tolPosition (rad) of their leg targets and below tolRate
-// (rad/s). A loop started away from the base-space origin runs Step 0 first, so that the
+// Leg transition: both axes within tolPosition (rad) of their leg targets and either below
+// tolRate (rad/s) or continuously within tolPosition for tolSettleTime (s). The second form is
+// what makes transitions robust to encoder quantisation: a PD lock on quantised angles, with
+// rates from differenced counts, keeps a small limit cycle (+-0.1 rad/s measured at 1-2 kHz)
+// that never meets a 0.02 rad/s rate tolerance, yet an axis that stays inside the position band
+// for the settle time is at rest in the sense the phase formula needs (its mean rate is at most
+// 2 tolPosition / tolSettleTime, and its motion moves eta only at second order). A loop started away from the base-space origin runs Step 0 first, so that the
 // rectangle always starts at (0, 0) and the plan uses the eta measured there.
 // Multi-loop mode re-plans after each settled loop until |eta| < etaTolerance or maxLoops loops.
 //
@@ -46,6 +51,7 @@ struct GeometricPhaseSettings {
   double tolPosition = 0.01;    ///< leg transition position tolerance, rad
   double tolRate = 0.02;        ///< leg transition rate tolerance, rad/s
   double tolBaseRate = 0.005;   ///< |w4| below which a finished loop counts as settled, rad/s
+  double tolSettleTime = 0.3;   ///< in the position band this long also counts as reached, s
   double b = 0.7853981633974483;  ///< default gimbal height of the rectangle, rad
   double aMax = 60.0;           ///< planner bound on |a|, rad
   bool adaptive = false;        ///< scale the next loop by the previous loop's efficiency
@@ -112,7 +118,7 @@ class GeometricPhaseController {
 
   void enterStage(Stage stage, const Ecp750State& measured) noexcept;
   void planLoop(const Ecp750State& measured) noexcept;
-  bool segmentReached(const Ecp750State& x) const noexcept;
+  bool segmentReached(const Ecp750State& x) noexcept;
   void onSegmentReached(const Ecp750State& x) noexcept;
 
   GeometricPhaseSettings settings_;
@@ -128,6 +134,7 @@ class GeometricPhaseController {
   double a_ = 0.0, b_ = 0.0, etaStart_ = 0.0, predicted_ = 0.0, achieved_ = 0.0;
   double efficiency_ = 1.0;
   double s_ = 0.0;
+  double inBand_ = 0.0;  ///< time the current segment has been inside tolPosition, s
 };
 
 }  // namespace cmg::core::ecp750

@@ -9,6 +9,9 @@ void GyrobikeController::reset() noexcept {
   primed_ = false;
   trim_ = 0.0;
   play_ = 0.0;
+  uFiltered_ = 0.0;
+  side_ = 0;
+  correction_ = 0.0;
   saturated_ = false;
   hUsed_ = 0.0;
 }
@@ -73,20 +76,41 @@ double GyrobikeController::compensateBacklash(const GyrobikeParams& p, double u)
   const double b = p.backlash_comp;
   if (!(b > 0.0)) {
     play_ = 0.0;
+    uFiltered_ = 0.0;
+    side_ = 0;
+    correction_ = 0.0;
     return u;
   }
-  // A small hysteresis on the command keeps noise around u = 0 from bouncing the output from
-  // tooth to tooth.
-  constexpr double kHysteresis = 0.01;  // rad/s
-  const double cross = std::max(p.backlash_comp_rate, 0.0);
-  double out = u;
-  if (u > kHysteresis && play_ < b) {
-    out = std::max(u, cross);
-  } else if (u < -kHysteresis && play_ > -b) {
-    out = std::min(u, -cross);
-  } else if (std::abs(u) <= kHysteresis && std::abs(play_) < b) {
-    out = 0.0;  // floating in the play: do not creep
+  // The side of the play follows the low-passed command, with hysteresis: the IMU noise makes
+  // the raw command change sign nearly every tick while the vehicle stands, and a decision on the
+  // raw sign crossed the play back and forth at the crossing rate (the old inverse sat at +-2
+  // rad/s most of the time, with a standing gimbal angle that depended on the control rate).
+  const double tau = std::max(p.backlash_comp_tau, 0.0);
+  const double w = tau > 0.0 ? -std::expm1(-dt_ / tau) : 1.0;
+  uFiltered_ += w * (u - uFiltered_);
+  const double hysteresis = std::max(p.backlash_comp_hysteresis, 0.0);
+  if (uFiltered_ > hysteresis) {
+    side_ = 1;
+  } else if (uFiltered_ < -hysteresis) {
+    side_ = -1;
   }
+  double out = u;
+  if (side_ != 0) {
+    // Proportional correction towards the tooth, rate-limited. The gain is capped at 1/(2 dt)
+    // so that the discrete correction never overshoots, whatever the control rate.
+    const double gain = 1.0 / std::max(tau, 2.0 * dt_);
+    const double cross = std::max(p.backlash_comp_rate, 0.0);
+    const double want = std::clamp(gain * (side_ * b - play_), -cross, cross);
+    // Slew limit on the correction (full crossing rate in one filter time constant): a reversal
+    // ramps the extra rate in instead of stepping it, so the gimbal motor does not hit its
+    // torque limit at every crossing.
+    const double slew = (cross / std::max(tau, 2.0 * dt_)) * dt_;
+    correction_ = std::clamp(want, correction_ - slew, correction_ + slew);
+    out += correction_;
+  } else {
+    correction_ = 0.0;
+  }
+  out = std::clamp(out, -p.gimbal_rate_max, p.gimbal_rate_max);
   play_ = std::clamp(play_ + out * dt_, -b, b);
   return out;
 }

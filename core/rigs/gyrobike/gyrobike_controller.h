@@ -52,11 +52,23 @@ class GyrobikeController {
                  const Measurement& m) noexcept;
   /// Gimbal position hold at `alphaTarget` (rad) with controller.lock_gain.
   double hold(const GyrobikeParams& p, double alphaTarget) noexcept;
-  /// Backlash inverse (Tao & Kokotovic style, for a rate actuator): when the command reverses,
-  /// the gearbox output must first cross the play 2 b during which the cage is not driven;
-  /// this crosses it at controller.backlash_comp_rate instead of at the (small) command.
-  /// Tracks the output's position in the play assuming the cage is still while it crosses.
-  /// Returns the command to send; identity when controller.backlash_comp_deg = 0.
+  /// Backlash compensator for a rate actuator (a smoothed inverse with hysteresis and a rate
+  /// limit). The gearbox output must sit against the tooth on the side the cage is to be driven;
+  /// crossing the play 2 b at the small balancing command would leave the cage undriven for a
+  /// long time. The compensator
+  ///  - low-passes the command (controller.backlash_comp_tau, exact discretisation, so the same
+  ///    corner at any control rate) and picks the side of the play from it with a hysteresis of
+  ///    +-controller.backlash_comp_hysteresis: sensor noise on the command cannot flip the side;
+  ///  - adds to the command a correction that drives its estimate of the output's position in
+  ///    the play towards that side, proportional (gain 1/backlash_comp_tau) and limited to
+  ///    +-controller.backlash_comp_rate and slewed in over backlash_comp_tau: a full crossing
+  ///    runs at that rate, a small excursion (the noise backing the output off the tooth) gets a
+  ///    small, smooth correction — no bang-bang, so the command never chatters between the rate
+  ///    limits and the motor does not hit its torque limit at each reversal.
+  /// The play estimate integrates the sent command, clamped to [-b, b] (the cage is assumed still
+  /// while the output crosses, and moves with the output in contact).
+  /// Returns the command to send (within +-plant.gimbal_rate_max); identity when
+  /// controller.backlash_comp_deg = 0.
   double compensateBacklash(const GyrobikeParams& p, double u) noexcept;
 
   double alphaHat() const { return alphaHat_; }
@@ -75,6 +87,9 @@ class GyrobikeController {
   bool primed_ = false;
   double dt_ = 1e-3;
   double play_ = 0.0;  ///< estimated gearbox output position in the play, rad
+  double uFiltered_ = 0.0;  ///< low-passed rate command the compensator reads, rad/s
+  int side_ = 0;  ///< side of the play the compensator holds the output on: -1, 0 (none yet), +1
+  double correction_ = 0.0;  ///< extra rate the compensator adds (slew-limited), rad/s
   double trim_ = 0.0;  ///< roll reference trim of the offset compensation, rad
   double alphaHat_ = 0.0;
   double phiOffset_ = 0.0;

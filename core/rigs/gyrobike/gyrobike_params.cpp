@@ -84,6 +84,8 @@ const Entry kEntries[] = {
     GB_NUM("controller.offset_tau", Controller, offset_tau),
     GB_SCALED("controller.backlash_comp_deg", Controller, backlash_comp, kDeg),
     GB_NUM("controller.backlash_comp_rate", Controller, backlash_comp_rate),
+    GB_NUM("controller.backlash_comp_tau", Controller, backlash_comp_tau),
+    GB_NUM("controller.backlash_comp_hysteresis", Controller, backlash_comp_hysteresis),
     Entry{"controller.offset_compensation", ParamGroup::Controller,
           [](GyrobikeParams& p, double v) { p.offset_compensation = v != 0.0; }},
     GB_NUM("safe.gimbal_decel", Controller, safe_gimbal_decel),

@@ -81,6 +81,8 @@ struct GyrobikeParams {
   double offset_tau = 2.0;        ///< time constant of the equilibrium-offset estimate, s
   double backlash_comp = 0.0;     ///< play the backlash inverse crosses, rad (0 = off)
   double backlash_comp_rate = 2.0;  ///< rate at which the inverse crosses the play, rad/s
+  double backlash_comp_tau = 0.03;  ///< low-pass of the command the inverse reads, s
+  double backlash_comp_hysteresis = 0.1;  ///< filtered command that reverses the side, rad/s
   bool offset_compensation = false;  ///< balance about phi_ref + phi_offset_est (re-centres the gimbal)
   double safe_gimbal_decel = 8.0; ///< gimbal-rate ramp during the safe stop, rad/s^2
   // ---- software limits (safety supervisor) ----
@@ -107,7 +109,7 @@ struct GyrobikeParams {
 /// Binds the registry names to GyrobikeParams fields.
 class GyrobikeParamBinding {
  public:
-  static constexpr std::size_t kCount = 62;
+  static constexpr std::size_t kCount = 66;
 
   /// Resolves every name and copies the values into `out` (SI). Throws InputError naming the
   /// missing parameter. Thread: owner.

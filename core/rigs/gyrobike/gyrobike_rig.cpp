@@ -81,8 +81,14 @@ GyrobikeRig::GyrobikeRig() {
 }
 
 std::vector<LimitSpec> GyrobikeRig::limits() const {
+  // The gimbal-angle limit watches the controller's filtered angle alpha_est, not the raw
+  // encoder: the seed's encoder reading fluctuates by about +-10 deg, and a limit on the raw
+  // reading tripped a healthy recovery (and the safe state then dropped the cradle onto its
+  // stop). alpha_est blends the encoder with the tachometer (controller.alpha_filter_tau), so a
+  // real excursion still shows within a fraction of a second; the servo's own +-60 deg travel
+  // limit (plant.gimbal_angle_max) bounds the true angle in any case.
   return {
-      {"gimbal angle", "alpha", "limits.gimbal_angle"},
+      {"gimbal angle", "alpha_est", "limits.gimbal_angle"},
       {"gimbal rate", "alpha_dot", "limits.gimbal_rate"},
       {"roll angle", "phi", "limits.roll_angle"},
   };

@@ -17,7 +17,8 @@
 //   ctrl.mode, ctrl.K_phi, ctrl.K_alpha, ctrl.K_phi_dot (active gains), lqr.K_phi, lqr.K_alpha,
 //   lqr.K_phi_dot, lqr.valid, ctrl.saturated, interlock.wheel_ready, interlock.release_blocked,
 //   released, safe.stage.
-// Limits: gimbal angle |alpha| <= limits.gimbal_angle, gimbal rate |alpha_dot| <=
+// Limits: gimbal angle |alpha_est| <= limits.gimbal_angle (the filtered angle: the raw encoder
+//   fluctuates by +-10 deg with plant.imperfections), gimbal rate |alpha_dot| <=
 //   limits.gimbal_rate, roll angle |phi| <= limits.roll_angle.
 // Safe state (updateSafeStop): the gimbal-rate command is ramped to zero at safe.gimbal_decel
 //   (a step in gimbal rate would kick the roll axis with h * step), then the gimbal is held in

@@ -62,6 +62,7 @@ PlantParams plantParamsFrom(const ParameterRegistry& r) {
   for (int j = 0; j < 3; ++j) {
     p.ambsArms.col(j) = ambs.armDirection(j);
     p.ambsLever.col(j) = ambs.massPosition(j, 0.0).cross(ambs.armDirection(j));
+    p.ambsNominal.col(j) = ambs.massPosition(j, 0.0);
   }
   p.ambsMaxSpeed = ambs.config().maxSpeed;
   p.ambsMaxAccel = ambs.config().maxAccel;

@@ -57,9 +57,22 @@ Eigen::Vector3d PicosatPlant::comOffset(const State& x) const noexcept {
   return params_.comOffset + (params_.ambsMass / params_.mass) * (params_.ambsArms * s);
 }
 
+Eigen::Matrix3d PicosatPlant::inertia(const State& x) const noexcept {
+  Eigen::Matrix3d j = params_.inertia.asDiagonal();
+  const double m = params_.ambsMass;
+  if (m == 0.0) return j;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d p0 = params_.ambsNominal.col(k);
+    const Eigen::Vector3d pk = p0 + x[kAmbs + static_cast<std::size_t>(k)] * params_.ambsArms.col(k);
+    j += m * ((pk.squaredNorm() - p0.squaredNorm()) * Eigen::Matrix3d::Identity() -
+              (pk * pk.transpose() - p0 * p0.transpose()));
+  }
+  return j;
+}
+
 Eigen::Vector3d PicosatPlant::inertialMomentum(const State& x) const noexcept {
   const Eigen::Vector3d w(x[kW], x[kW + 1], x[kW + 2]);
-  return rotation(x) * (params_.inertia.asDiagonal() * w + cmgMomentum(x) + massMomentum(x));
+  return rotation(x) * (inertia(x) * w + cmgMomentum(x) + massMomentum(x));
 }
 
 void PicosatPlant::derivative(const State& x, State& dxdt, double t,
@@ -112,7 +125,16 @@ void PicosatPlant::derivative(const State& x, State& dxdt, double t,
   const Eigen::Vector3d hMass = massMomentum(x);
   const Eigen::Vector3d hMassDot = p.ambsMass * (p.ambsLever * sddot);
 
-  const Eigen::Matrix3d j = p.inertia.asDiagonal();
+  // Inertia with the masses where they are, and its rate (the masses slide along straight arms).
+  const Eigen::Matrix3d j = inertia(x);
+  Eigen::Matrix3d jdot = Eigen::Matrix3d::Zero();
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d d = p.ambsArms.col(k);
+    const Eigen::Vector3d pk = p.ambsNominal.col(k) + x[kAmbs + static_cast<std::size_t>(k)] * d;
+    const double sd = x[kAmbsRate + static_cast<std::size_t>(k)];
+    jdot += p.ambsMass * sd *
+            (2.0 * pk.dot(d) * Eigen::Matrix3d::Identity() - (d * pk.transpose() + pk * d.transpose()));
+  }
   const Eigen::Vector3d hTot = j * w + p.gimbalInertia * (g * rate) + hd * hr + hMass;
   Eigen::Vector3d tauExt = -p.bearingDamping * w;
   const Eigen::Vector3d com = comOffset(x);
@@ -121,7 +143,7 @@ void PicosatPlant::derivative(const State& x, State& dxdt, double t,
     tauExt += com.cross(p.mass * gBody);
   }
   // Momentum rates of the rotors and masses that do not depend on the unknown accelerations.
-  const Eigen::Vector3d hKnown = hd * hdot + cd * hr.cwiseProduct(rate) + hMassDot;
+  const Eigen::Vector3d hKnown = hd * hdot + cd * hr.cwiseProduct(rate) + hMassDot + jdot * w;
   const Eigen::Vector3d rhsBody = tauExt - w.cross(hTot) - hKnown;
 
   // Unknowns [ω̇; δ̈]: fixed 7×7 system, no allocation.
@@ -173,12 +195,12 @@ void PicosatPlant::derivative(const State& x, State& dxdt, double t,
     // Cluster torque on the rigid platform: what is left of J ω̇ + ω × Jω after τ_ext (and, in
     // yaw mode, after the bearing's constraint torque).
     const Eigen::Vector3d hCmg = p.gimbalInertia * (g * rate) + hd * hr;
-    const Eigen::Vector3d hCmgDot = p.gimbalInertia * (g * ddd) + (hKnown - hMassDot);
+    const Eigen::Vector3d hCmgDot = p.gimbalInertia * (g * ddd) + (hKnown - hMassDot - jdot * w);
     outputs->clusterTorque = -hCmgDot - w.cross(hCmg);
     outputs->massTorque = -hMassDot - w.cross(hMass);
     outputs->comOffset = com;
-    outputs->constraintTorque = j * wdot + w.cross(j * w) - tauExt - outputs->clusterTorque -
-                                outputs->massTorque;
+    outputs->constraintTorque = j * wdot + jdot * w + w.cross(j * w) - tauExt -
+                                outputs->clusterTorque - outputs->massTorque;
     for (int i = 0; i < 4; ++i) {
       outputs->gimbalTorque[i] = p.gimbalInertia * (ddd[i] + g.col(i).dot(wdot)) +
                                  hr[i] * g.col(i).dot(w.cross(hd.col(i)));

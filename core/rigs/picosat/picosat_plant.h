@@ -12,11 +12,15 @@
 // Angular momentum about the bearing centre, body frame:
 //   H = J ω + I_g Σ δ̇_i g_i + Σ h_r,i ĥ_i(δ_i) + m Σ ṡ_j (p0_j × d_j)
 // (the last term: the AMBS masses moving along their arms, p_j × ṗ_j = ṡ_j p0_j × d_j since the
-// arm is straight). J: whole platform with gimbals, rotors and the masses at their nominal
-// points as rigid bodies; the inertia change of a mass move (m Δ|p|²) is neglected, as in
-// ambs/ambs_geometry.h. I_g: gimbal + rotor inertia about the gimbal axis; rotor transverse
-// inertia changes with δ are neglected, as in Wie's model.
-// Body:    J ω̇ + I_g Σ δ̈_i g_i = τ_ext − ω × H − Σ ḣ_r,i ĥ_i − Σ h_r,i δ̇_i ĉ_i − m Σ s̈_j p0_j × d_j
+// arm is straight). J = J(s): the whole platform with gimbals, rotors and the masses at their
+// nominal points as rigid bodies (plant.J*), plus the inertia change of the mass moves,
+//   ΔJ(s) = m Σ_j [(|p_j|² − |p0_j|²) I − (p_j p_jᵀ − p0_j p0_jᵀ)],   p_j = p0_j + s_j d_j
+// (each 20 g mass is a sizeable part of J: a 5 cm move changes J by several per cent), with
+//   J̇ = m Σ_j ṡ_j [2 (p_j·d_j) I − (d_j p_jᵀ + p_j d_jᵀ)].
+// I_g: gimbal + rotor inertia about the gimbal axis; rotor transverse inertia changes with δ are
+// neglected, as in Wie's model.
+// Body:    J ω̇ + J̇ ω + I_g Σ δ̈_i g_i = τ_ext − ω × H − Σ ḣ_r,i ĥ_i − Σ h_r,i δ̇_i ĉ_i
+//                                       − m Σ s̈_j p0_j × d_j
 // Gimbal:  δ̈_i prescribed by the servo (ideal), or I_g(δ̈_i + g_i·ω̇) = T_i − h_r,i g_i·(ω × ĥ_i)
 //          (torque-driven servo, e.g. the DC motor); locked and failed units are braked:
 //          δ̈_i = −k_brake δ̇_i.
@@ -65,6 +69,7 @@ struct PlantParams {
   double ambsMass = 0.0;                  ///< m, each moving mass, kg [ambs.mass_kg]
   Eigen::Matrix3d ambsArms = Eigen::Matrix3d::Zero();   ///< columns d_j (unit arm directions)
   Eigen::Matrix3d ambsLever = Eigen::Matrix3d::Zero();  ///< columns p0_j × d_j, m
+  Eigen::Matrix3d ambsNominal = Eigen::Matrix3d::Zero();  ///< columns p0_j (nominal points), m
   double ambsGain = 10.0;                 ///< k, 1/s [ambs.servo_gain]
   double ambsMaxSpeed = 0.045;            ///< m/s [ambs.max_speed]
   double ambsMaxAccel = 5.5;              ///< m/s² [ambs.max_accel]
@@ -119,6 +124,8 @@ class PicosatPlant {
   Eigen::Vector3d cmgMomentum(const State& x) const noexcept;
   /// Momentum of the AMBS masses moving along their arms, body frame, N·m·s.
   Eigen::Vector3d massMomentum(const State& x) const noexcept;
+  /// Platform inertia J(s) about the bearing centre with the masses where they are, body, kg·m².
+  Eigen::Matrix3d inertia(const State& x) const noexcept;
   /// Centre-of-mass offset from the bearing centre with the masses where they are, body, m.
   Eigen::Vector3d comOffset(const State& x) const noexcept;
   /// Total angular momentum about the bearing centre in the inertial frame, N·m·s.

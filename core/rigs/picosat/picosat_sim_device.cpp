@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <random>
 #include <string>
 
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
@@ -83,6 +84,22 @@ void PicosatSimDevice::configure(const ParameterRegistry& params, double control
   plant_.configure(plantParamsFrom(params), servo_.get());
   bindings_ = bindParameters(params);
   maxStep_ = params.value("plant.max_step");
+  noise_ = params.value("sensor.noise") != 0.0;
+  gyroSigma_ = params.value("sensor.gyro_noise_density") * std::sqrt(0.5 / controlPeriod_s);
+  gyroBias_ = params.value("sensor.gyro_bias");
+  attitudeSigma_ = params.value("sensor.attitude_noise");
+  seed_ = static_cast<std::uint64_t>(params.value("plant.noise_seed"));
+  {
+    // The encoders' start positions within a count: given, or one uniform draw per unit from
+    // the run's seed (deterministic). Drawn here, on the owning thread.
+    const double phase = params.value("motor.encoder_phase");
+    std::mt19937_64 rng(static_cast<std::uint64_t>(params.value("plant.noise_seed")));
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    for (double& f : encoderPhase_) {
+      const double draw = uniform(rng);
+      f = phase >= 0.0 ? phase : draw;
+    }
+  }
   halfStroke_ = 0.5 * ambsConfigFrom(params).stroke;
   initial_ = plant_.restState(Vector4::Zero());
   x_ = initial_;
@@ -142,16 +159,35 @@ void PicosatSimDevice::activate() {
                                         x_[PicosatPlant::kAmbs + 2]));
   State dx;
   plant_.derivative(x_, dx, t_, &outputs_);
+  // The sensor-noise stream restarts with every run (seed + a fixed offset, so it is not the
+  // stream the encoder phases were drawn from).
+  rng_.seed(seed_ + 0x9e3779b97f4a7c15ULL);
+  normal_.reset();
 }
 
 ReadStatus PicosatSimDevice::read(double /*t*/, double* sensors) noexcept {
   for (std::size_t i = 0; i < kSensors; ++i) sensors[i] = x_[kSensorState[i]];
   if (encoderAngle_ > 0.0) {
-    // DC-motor drive: the gimbal angle is what the motor-shaft encoder counts (floor to whole
-    // counts, as GimbalDrive::encoderCounts; the motor model has no gear play here).
+    // DC-motor drive: the gimbal angle is what the motor-shaft encoder counts (whole counts from
+    // where the unit started within a count; the motor model has no gear play here).
     for (std::size_t i = 7; i < 11; ++i) {
-      sensors[i] = std::floor(sensors[i] / encoderAngle_ + 1e-9) * encoderAngle_;
+      const double phase = encoderPhase_[i - 7];
+      sensors[i] = std::floor(sensors[i] / encoderAngle_ + phase + 1e-9) * encoderAngle_;
     }
+  }
+  if (noise_) {
+    // Draw in a fixed order every tick so the stream does not depend on values.
+    for (std::size_t a = 4; a < 7; ++a) sensors[a] += gyroBias_ + gyroSigma_ * normal_(rng_);
+    const Eigen::Vector3d e(attitudeSigma_ * normal_(rng_), attitudeSigma_ * normal_(rng_),
+                            attitudeSigma_ * normal_(rng_));
+    const Eigen::Quaterniond q =
+        (Eigen::Quaterniond(sensors[0], sensors[1], sensors[2], sensors[3]) *
+         Eigen::Quaterniond(1.0, 0.5 * e.x(), 0.5 * e.y(), 0.5 * e.z()).normalized())
+            .normalized();
+    sensors[0] = q.w();
+    sensors[1] = q.x();
+    sensors[2] = q.y();
+    sensors[3] = q.z();
   }
   countTick();
   return ReadStatus::Ok;

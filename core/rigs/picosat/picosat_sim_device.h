@@ -8,7 +8,16 @@
 //                delta1..delta4 (rad), delta_dot1..delta_dot4 (rad/s),
 //                ambs1..ambs3 (AMBS mass positions along their arms from nominal, m)
 //                With plant.gimbal_model = motor the gimbal angles are what the motor-shaft
-//                encoders count: floor(δ / q) q, q = 2π / (motor.encoder_cpr · motor.gear_ratio).
+//                encoders count: q floor(δ / q + φ_i), q = 2π / (motor.encoder_cpr ·
+//                motor.gear_ratio), φ_i ∈ [0, 1) where δ = 0 lies within a count
+//                (motor.encoder_phase; -1, the default: drawn per unit from plant.noise_seed).
+//                With φ = 0 every unit would start on a count edge, so a unit stepped downwards
+//                counted at once and one stepped upwards a whole count later: the
+//                identification then depended on the step direction.
+//                With sensor.noise: wx wy wz carry white noise of sensor.gyro_noise_density ·
+//                √(rate/2) per sample plus sensor.gyro_bias, and q is rotated by a small random
+//                rotation of sensor.attitude_noise (1 σ per body axis); seeded by plant.noise_seed
+//                at activate(), so runs stay deterministic.
 // Actuators(SI): delta_dot_cmd1..delta_dot_cmd4 (gimbal rate commands, rad/s),
 //                ambs_cmd1..ambs_cmd3 (mass position commands, m; clipped to ±ambs.stroke_m/2,
 //                non-finite keeps the previous command)
@@ -23,7 +32,10 @@
 //
 // Thread: see core/rig/device.h.
 
+#include <array>
+#include <cstdint>
 #include <memory>
+#include <random>
 
 #include "core/rig/sim_device_base.h"
 #include "core/rigs/picosat/picosat_params.h"
@@ -54,6 +66,8 @@ class PicosatSimDevice final : public SimDeviceBase {
   const PicosatPlant& plant() const { return plant_; }
   const PicosatPlant::State& state() const { return x_; }
   double time() const { return t_; }
+  /// Start position of gimbal i's encoder within a count (motor.encoder_phase), counts.
+  double encoderPhase(std::size_t i) const { return encoderPhase_.at(i); }
 
  private:
   PicosatPlant plant_;
@@ -66,6 +80,14 @@ class PicosatSimDevice final : public SimDeviceBase {
   double maxStep_ = 1e-3;
   double halfStroke_ = 0.05;   // m
   double encoderAngle_ = 0.0;  // rad per gimbal count (motor model), 0: not quantised
+  std::array<double, 4> encoderPhase_{};  // counts, in [0, 1): see the header comment
+  bool noise_ = false;          // sensor.noise
+  double gyroSigma_ = 0.0;      // rad/s per sample
+  double gyroBias_ = 0.0;       // rad/s
+  double attitudeSigma_ = 0.0;  // rad
+  std::uint64_t seed_ = 1;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
   bool configured_ = false;
 };
 

@@ -39,6 +39,15 @@ Eigen::Matrix3d ditherMatrix(const SteeringParams& p, double t) {
   return e;
 }
 
+// SDA blend weight w(σ²): 1 at or below sdaBlendLow, 0 at or above sdaBlendHigh, a C¹
+// smoothstep between (so δ̇ is continuously differentiable in the Jacobian there too).
+double sdaBlend(const SteeringParams& p, double s2) noexcept {
+  if (s2 <= p.sdaBlendLow) return 1.0;
+  if (s2 >= p.sdaBlendHigh) return 0.0;
+  const double x = (p.sdaBlendHigh - s2) / (p.sdaBlendHigh - p.sdaBlendLow);
+  return x * x * (3.0 - 2.0 * x);
+}
+
 }  // namespace
 
 void SteeringLaw::compute(const Matrix34& a, const Eigen::Vector3d& b, double t,
@@ -77,10 +86,12 @@ void SteeringLaw::compute(const Matrix34& a, const Eigen::Vector3d& b, double t,
       break;
     }
     case SteeringLawKind::Sda: {
+      // One function of σ² for every singular value: continuous at repeated singular values.
       Eigen::Vector3d f;
-      f[0] = 1.0 / (ev[0] + p.sdaAlpha);
-      for (int i = 1; i < 3; ++i) f[i] = ev[i] > cut ? 1.0 / ev[i] : 1.0 / (ev[i] + p.sdaAlpha);
-      if (!(p.sdaAlpha > 0.0) && !(ev[0] > cut)) f[0] = 0.0;
+      for (int i = 0; i < 3; ++i) {
+        const double d = ev[i] + p.sdaAlpha * sdaBlend(p, ev[i]);
+        f[i] = (d > cut && d > 0.0) ? 1.0 / d : 0.0;
+      }
       x = u * f.cwiseProduct(ub);
       out.lambda = p.sdaAlpha;
       break;

@@ -19,9 +19,17 @@
 //                        off-diagonal terms rotate the error out of u3, so the law leaves
 //                        singular states; error e = −λ E (ĀĀᵀ + λE)⁻¹ b̄.
 //   sda   singular direction avoidance (Ford & Hall 2000)  Ā = UΣVᵀ,
-//                        δ̇ = V diag(1/σ1, 1/σ2, σ3/(σ3² + α)) Uᵀ b̄. Error only along u3:
-//                        e = −α/(σ3² + α) (u3·b̄) u3. Equals SR with λ = α when b̄ ∥ u3.
-//                        If σ2 also falls below pinvTol·σ1 it gets the same σ/(σ² + α) treatment.
+//                        δ̇ = V diag(σi/(σi² + α w(σi²))) Uᵀ b̄, w the blend below: near a
+//                        singularity (σ3² ≤ sdaBlendLow) the seed's V diag(1/σ1, 1/σ2,
+//                        σ3/(σ3² + α)) Uᵀ b̄ with error only along u3,
+//                        e = −α/(σ3² + α) (u3·b̄) u3, equal to SR with λ = α when b̄ ∥ u3; far
+//                        from it (every σi² ≥ sdaBlendHigh) exactly the pseudo-inverse. The same
+//                        function of σ² is applied to every singular value (a spectral function
+//                        of ĀĀᵀ), so the law is continuous where singular values are repeated
+//                        (δ = 0, where σ2 = σ3 and u3 is any vector of a plane: modifying "the
+//                        smallest" alone made a 0.001° gimbal change turn the error by 45°).
+//                        w(s) = 1 for s ≤ sdaBlendLow, 0 for s ≥ sdaBlendHigh, a C¹ smoothstep
+//                        between.
 //   sea   singularity escape/avoidance (Wie 2005)  δ̇ = W Āᵀ(Ā W Āᵀ + λV)⁻¹ b̄ with
 //                        W = diag(w1..w4) + λ (off-diagonal ones), V = E as in gsr: the weight
 //                        W lets preferred units work harder and, with V, escapes elliptic
@@ -60,6 +68,8 @@ struct SteeringParams {
   double lambda0 = 0.01;        ///< SR/GSR/SEA gain scale [steering.lambda0]
   double mu = 10.0;             ///< SR/GSR/SEA decay with det ĀĀᵀ [steering.mu]
   double sdaAlpha = 0.01;       ///< SDA α [steering.sda_alpha]
+  double sdaBlendLow = 0.05;    ///< SDA: full α for σ² at or below this (dimensionless)
+  double sdaBlendHigh = 0.25;   ///< SDA: pseudo-inverse for σ² at or above this
   double eps0 = 0.01;           ///< GSR/SEA off-diagonal amplitude [steering.eps0]
   double epsOmega = 1.5707963267948966;  ///< GSR/SEA dither frequency, rad/s [steering.eps_omega]
   double pinvTol = 1e-6;        ///< relative singular-value cut-off [steering.pinv_tol]

@@ -16,6 +16,8 @@ using cmg::core::ecp750::test::loadEcp750Params;
 void runMultiLoop(benchmark::State& state, bool quantize) {
   auto params = loadEcp750Params();
   params.set(params.indexOf("plant.substeps"), static_cast<double>(state.range(0)));
+  // A long plant.max_step so that plant.substeps alone sets the count being measured.
+  params.set(params.indexOf("plant.max_step"), 0.01);
   params.set(params.indexOf("sensor.quantize"), quantize ? 1.0 : 0.0);
   double simulated = 0.0, loops = 0.0;
   for (auto _ : state) {

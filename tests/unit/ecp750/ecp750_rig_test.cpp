@@ -130,16 +130,32 @@ TEST(Ecp750Rig, TorquesAreClampedToTheControllerBound) {
   EXPECT_DOUBLE_EQ(std::fabs(h.signal("T2")), h.params().value("controller.torque_max.T2"));
 }
 
-TEST(Ecp750SimDevice, RejectsBadInitialAndUnresolvedFrictionBand) {
+TEST(Ecp750SimDevice, RejectsBadInitialAndSingularInertia) {
   auto p = test::loadEcp750Params();
   Ecp750SimDevice dev;
   EXPECT_THROW(dev.setInitial("q3", 1.0), InputError);
   EXPECT_THROW(dev.setInitial("q1", std::nan("")), InputError);
-  p.set(p.indexOf("plant.friction.velocity_band"), 1e-5);
-  p.set(p.indexOf("plant.substeps"), 1.0);
-  EXPECT_THROW(dev.configure(p, 1e-3), ConfigError);
   p.set(p.indexOf("plant.J2"), 0.01);
   EXPECT_THROW(dev.configure(p, 1e-3), ConfigError);
+}
+
+TEST(Ecp750SimDevice, ChoosesEnoughSubstepsForAnyRateAndFrictionBand) {
+  auto p = test::loadEcp750Params();
+  Ecp750SimDevice dev;
+  dev.configure(p, 1e-3);
+  EXPECT_EQ(dev.substeps(), 2);  // 1 ms / plant.max_step 0.5 ms
+  // The ECP's own 8.84 ms servo period: 18 sub-steps of at most 0.5 ms, no refusal.
+  dev.configure(p, 1.0 / 113.12);
+  EXPECT_EQ(dev.substeps(), 18);
+  // A narrow friction band is resolved by more sub-steps instead of being refused.
+  p.set(p.indexOf("plant.friction.velocity_band"), 1e-5);
+  dev.configure(p, 1e-3);
+  EXPECT_GT(dev.substeps(), 2);
+  // plant.substeps is an override that makes the integration finer.
+  p.set(p.indexOf("plant.friction.velocity_band"), 0.002);
+  p.set(p.indexOf("plant.substeps"), 7.0);
+  dev.configure(p, 1e-3);
+  EXPECT_EQ(dev.substeps(), 7);
 }
 
 TEST(Ecp750SimDevice, SaturatesTorqueAndQuantisesEncoders) {

@@ -11,3 +11,7 @@ cmglab_add_gtest(gyrobike_rig_test SOURCES gyrobike_rig_test.cpp LIBS cmg_rig_gy
 if(TARGET cmg_rigs)
   cmglab_add_gtest(gyrobike_presets_test SOURCES gyrobike_presets_test.cpp LIBS cmg_rigs)
 endif()
+# Robustness with the hardware imperfections (issue 14 items 1-2): harness and headless runner.
+if(TARGET cmg_rigs)
+  cmglab_add_gtest(gyrobike_robustness_test SOURCES gyrobike_robustness_test.cpp LIBS cmg_rigs)
+endif()

@@ -34,7 +34,8 @@ TEST(GyrobikeRig, PublishesTheContractNames) {
     EXPECT_TRUE(h.params.find(l.parameter).has_value()) << l.parameter;
     limits.insert(l.signal);
   }
-  EXPECT_EQ(limits, (std::set<std::string>{"alpha", "alpha_dot", "phi"}));
+  // The gimbal-angle limit watches the filtered angle (issue 14 item 2).
+  EXPECT_EQ(limits, (std::set<std::string>{"alpha_est", "alpha_dot", "phi"}));
   EXPECT_EQ(h.rig->modes().at(h.rig->holdMode()).name, "balance");
 }
 

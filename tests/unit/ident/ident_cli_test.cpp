@@ -1,4 +1,5 @@
 // `cmglab ident` and `cmglab ambs-size` driven through CLI11 as main does, output parsed back.
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -82,8 +83,10 @@ TEST(IdentCli, BadCsvNamesFileLineAndColumn) {
 }
 
 TEST(IdentCli, AmbsSizeTable6RowAndProfile) {
+  // The seed's Table 6 row is m a only: no slope, no friction.
   const auto j = run({"ambs-size", "--mass", "0.020", "--stroke", "0.01", "--time", "0.5",
-                      "--profile", "trapezoidal", "--accel", "5.5"});
+                      "--profile", "trapezoidal", "--accel", "5.5", "--beta-deg", "0", "--mu",
+                      "0"});
   EXPECT_NEAR(j["force"].get<double>(), 0.11, 1e-12);
   EXPECT_NEAR(j["force_with_margin"].get<double>(), 0.132, 1e-12);
   EXPECT_NEAR(j["v_max"].get<double>(), 1.5 * 0.01 / 0.5, 1e-15);
@@ -94,6 +97,25 @@ TEST(IdentCli, AmbsSizeTable6RowAndProfile) {
   EXPECT_NEAR(k["force_with_margin"].get<double>(), 1.2 * k["force"].get<double>(), 1e-15);
   EXPECT_THROW(run({"ambs-size", "--mass", "0.02", "--stroke", "0.01", "--time", "1",
                     "--profile", "sine"}),
+               core::InputError);
+}
+
+TEST(IdentCli, AmbsSizeIncludesSlopeAndFrictionByDefaultAndSizesTheMotor) {
+  const auto j = run({"ambs-size", "--mass", "0.020", "--stroke", "0.01", "--time", "0.5",
+                      "--profile", "trapezoidal", "--accel", "5.5", "--kf", "1.5"});
+  const double beta = 55.0 * M_PI / 180.0;
+  EXPECT_NEAR(j["gravity_force"].get<double>(), 0.02 * 9.81 * std::sin(beta), 1e-12);
+  EXPECT_NEAR(j["friction_force"].get<double>(), 0.02 * 9.81 * 0.1 * std::cos(beta), 1e-12);
+  // The slope term is the largest load, larger than the seed's m a.
+  EXPECT_GT(j["gravity_force"].get<double>(), j["inertial_force"].get<double>());
+  // Faulhaber: Fe = kF Ie, kE = 2 kF / sqrt(6).
+  const auto& m = j["motor"];
+  EXPECT_NEAR(m["kE"].get<double>(), 2.0 * 1.5 / std::sqrt(6.0), 1e-15);
+  EXPECT_NEAR(m["current"].get<double>(), j["force_with_margin"].get<double>() / 1.5, 1e-15);
+  EXPECT_NEAR(m["back_emf_at_v_max"].get<double>(),
+              m["kE"].get<double>() * j["v_max"].get<double>(), 1e-15);
+  EXPECT_THROW(run({"ambs-size", "--mass", "0.02", "--stroke", "0.01", "--time", "0.5",
+                    "--profile", "trapezoidal", "--accel", "0.001"}),
                core::InputError);
 }
 

@@ -1,9 +1,9 @@
 # Picosat rig (RIGS.md Rig 3): geometry, steering laws, envelope, dynamics, closed loop.
 cmglab_add_gtest(picosat_model_test
-  SOURCES geometry_test.cpp steering_test.cpp envelope_test.cpp
+  SOURCES geometry_test.cpp steering_test.cpp envelope_test.cpp sda_continuity_test.cpp
   LIBS cmg_rig_picosat)
 cmglab_add_gtest(picosat_dynamics_test
-  SOURCES dynamics_test.cpp ambs_plant_test.cpp
+  SOURCES dynamics_test.cpp ambs_plant_test.cpp ambs_inertia_test.cpp
   LIBS cmg_rig_picosat)
 cmglab_add_gtest(picosat_closed_loop_test
   SOURCES closed_loop_test.cpp
@@ -12,5 +12,11 @@ cmglab_add_gtest(picosat_closed_loop_test
 if(TARGET cmg_rigs)
   cmglab_add_gtest(picosat_presets_test
     SOURCES presets_test.cpp
+    LIBS cmg_core cmg_rigs)
+endif()
+# The control session's first tick (issue 14 item 4), with the picosat rig and its twin.
+if(TARGET cmg_rigs)
+  cmglab_add_gtest(picosat_first_tick_test
+    SOURCES first_tick_test.cpp
     LIBS cmg_core cmg_rigs)
 endif()

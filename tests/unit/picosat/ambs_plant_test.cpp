@@ -25,6 +25,7 @@ PlantParams withMasses() {
   for (int j = 0; j < 3; ++j) {
     p.ambsArms.col(j) = geo.armDirection(j);
     p.ambsLever.col(j) = geo.massPosition(j, 0.0).cross(geo.armDirection(j));
+    p.ambsNominal.col(j) = geo.massPosition(j, 0.0);
   }
   return p;
 }

@@ -17,3 +17,10 @@ if(TARGET cmg_rig_picosat)
     LIBS cmg_rig_picosat cmg_picosat_drive)
 endif()
 target_compile_definitions(drive_model_test PRIVATE CMGLAB_RESOURCE_DIR="${CMGLAB_RESOURCE_DIR}")
+# Step direction and the encoder start position within a count (issue 14 item 6), through the
+# headless runner and the identification library.
+if(TARGET cmg_rigs AND TARGET cmg_ident)
+  cmglab_add_gtest(drive_step_direction_test
+    SOURCES step_direction_test.cpp
+    LIBS cmg_rigs cmg_ident)
+endif()

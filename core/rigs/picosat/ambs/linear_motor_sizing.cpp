@@ -55,4 +55,15 @@ SizingResult sizeLinearMotor(const SizingInput& in, double stroke, double time,
   return r;
 }
 
+LinearMotorDrive linearMotorDrive(double kF, const SizingResult& sizing) {
+  check(kF > 0.0 && std::isfinite(kF), "kF", kF, "must be > 0 N/A");
+  LinearMotorDrive m;
+  m.kF = kF;
+  m.kE = 2.0 * kF / std::sqrt(6.0);
+  m.current = sizing.forceWithMargin / kF;
+  m.currentWithoutMargin = sizing.force / kF;
+  m.backEmf = m.kE * sizing.vMax;
+  return m;
+}
+
 }  // namespace cmg::core::picosat::ambs

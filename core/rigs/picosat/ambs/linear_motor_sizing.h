@@ -9,6 +9,9 @@
 // Seed Table 6 lists F = m·a only (β and μ terms zero): 39 g at 0.98 m/s² → 0.038 N, 39 g at
 // 2.59 m/s² → 0.101 N, 20 g at 2.2 m/s² → 0.044 N, 20 g at 5.5 m/s² → 0.11 N; +20 % → 0.0456,
 // 0.1212, 0.0528, 0.132 N.
+// Faulhaber linear-motor formulas (seed eqs. 19–22): continuous force Fe = kF·Ie (so the current
+// for a force F is F/kF; peak Fp = kF·Ip likewise), back-EMF constant kE = 2 kF/√6 (V per m/s;
+// kF in N/A), back-EMF at speed v: kE·v.
 //
 // Units: kg, m, s, m/s, m/s², rad, N. Thread: any; pure functions. Errors: InputError naming the
 // field and value.
@@ -46,5 +49,16 @@ SizingResult sizeLinearMotor(const SizingInput& in, double stroke, double time,
                              VelocityProfile profile);
 /// Forces for a given acceleration (as Table 6 tabulates them); vMax is left 0.
 SizingResult sizeForAcceleration(const SizingInput& in, double accel);
+
+/// What a linear motor of force constant kF (N/A) needs for a sizing result.
+struct LinearMotorDrive {
+  double kF = 0.0;                   ///< N/A
+  double kE = 0.0;                   ///< 2 kF / √6, V/(m/s)
+  double current = 0.0;              ///< forceWithMargin / kF, A
+  double currentWithoutMargin = 0.0; ///< force / kF, A
+  double backEmf = 0.0;              ///< kE · vMax, V
+};
+/// Throws InputError unless kF > 0 and finite.
+LinearMotorDrive linearMotorDrive(double kF, const SizingResult& sizing);
 
 }  // namespace cmg::core::picosat::ambs
