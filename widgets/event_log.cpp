@@ -1,33 +1,152 @@
 #include "widgets/event_log.h"
 
+#include <algorithm>
+
+#include <QComboBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QPlainTextEdit>
+#include <QPushButton>
 #include <QScrollBar>
 #include <QTextBlock>
+#include <QTextCursor>
+#include <QVBoxLayout>
 
 namespace cmg::widgets {
 
-EventLog::EventLog(QWidget* parent, int maxLines) : QPlainTextEdit(parent) {
+EventLog::EventLog(QWidget* parent, int maxLines) : QWidget(parent), maxLines_(maxLines) {
   setObjectName("eventLog");
-  setReadOnly(true);
-  setMaximumBlockCount(maxLines);
-  setFont(QFont(QStringLiteral("monospace"), font().pointSize()));
-  setLineWrapMode(QPlainTextEdit::NoWrap);
+  view_ = new QPlainTextEdit(this);
+  view_->setObjectName("eventLogView");
+  view_->setReadOnly(true);
+  view_->setFont(QFont(QStringLiteral("monospace"), font().pointSize()));
+  view_->setLineWrapMode(QPlainTextEdit::NoWrap);
+  filter_ = new QComboBox(this);
+  filter_->setObjectName("eventLogFilter");
+  filter_->addItem(tr("All events"), static_cast<int>(Level::Info));
+  filter_->addItem(tr("Warnings and faults"), static_cast<int>(Level::Warning));
+  filter_->addItem(tr("Faults only"), static_cast<int>(Level::Fault));
+  follow_button_ = new QPushButton(tr("Follow newest"), this);
+  follow_button_->setObjectName("eventLogFollow");
+  follow_button_->setAutoDefault(false);
+  follow_button_->setToolTip(tr("Auto-scroll pauses while you scroll back; this resumes it"));
+  follow_button_->setEnabled(false);
+  auto* head = new QHBoxLayout;
+  head->setContentsMargins(0, 0, 0, 0);
+  head->addWidget(new QLabel(tr("Show:"), this));
+  head->addWidget(filter_);
+  head->addStretch(1);
+  head->addWidget(follow_button_);
+  auto* box = new QVBoxLayout(this);
+  box->setContentsMargins(0, 0, 0, 0);
+  box->setSpacing(2);
+  box->addLayout(head);
+  box->addWidget(view_, 1);
+
+  connect(filter_, qOverload<int>(&QComboBox::activated), this,
+          [this](int i) { setMinimumLevel(static_cast<Level>(filter_->itemData(i).toInt())); });
+  connect(follow_button_, &QPushButton::clicked, this, &EventLog::followNewest);
+  // Only the user's own scrolling (wheel, keys, dragging, clicks on the bar) changes whether the
+  // view follows; appending moves the bar too, and must not.
+  QScrollBar* bar = view_->verticalScrollBar();
+  connect(bar, &QAbstractSlider::actionTriggered, this, [this, bar](int) {
+    follow_ = bar->sliderPosition() >= bar->maximum();
+    follow_button_->setEnabled(!follow_);
+  });
 }
 
-void EventLog::append(double t, Level level, const QString& text) {
-  const QString time = t >= 0 ? QStringLiteral("[%1 s] ").arg(t, 9, 'f', 3) : QStringLiteral("[  ——  ] ");
+QString EventLog::html(const Line& line) const {
+  const QString time = line.t >= 0 ? QStringLiteral("[%1 s] ").arg(line.t, 9, 'f', 3) : QStringLiteral("[  ——  ] ");
   QString color = QStringLiteral("#202020");
-  if (level == Level::Warning) color = QStringLiteral("#a06000");
-  if (level == Level::Fault) color = QStringLiteral("#c00000");
-  const bool atBottom = verticalScrollBar()->value() == verticalScrollBar()->maximum();
-  appendHtml(QStringLiteral("<span style=\"color:%1\">%2%3</span>")
-                 .arg(color, time.toHtmlEscaped(), text.toHtmlEscaped()));
-  if (atBottom) verticalScrollBar()->setValue(verticalScrollBar()->maximum());
+  if (line.level == Level::Warning) color = QStringLiteral("#a06000");
+  if (line.level == Level::Fault) color = QStringLiteral("#c00000");
+  return QStringLiteral("<span style=\"color:%1\">%2%3</span>").arg(color, time.toHtmlEscaped(), line.text.toHtmlEscaped());
 }
 
-bool EventLog::contains(const QString& text) const {
-  for (QTextBlock b = document()->begin(); b.isValid(); b = b.next())
-    if (b.text().contains(text)) return true;
-  return false;
+void EventLog::append(double t, Level level, const QString& text, const QString& key) {
+  QScrollBar* bar = view_->verticalScrollBar();
+  const int before = bar->value();
+  if (!key.isEmpty()) {
+    // The same report again, within the last few lines: that line is rewritten in place, so a
+    // burst of reports is one line however many other lines come between.
+    int shownAfter = 0;
+    for (int back = 0; back < kKeyedReach && back < static_cast<int>(lines_.size()); ++back) {
+      Line& l = lines_[lines_.size() - 1 - static_cast<std::size_t>(back)];
+      if (l.key == key) {
+        const bool wasShown = shown(l);
+        l = Line{t, level, text, key};
+        if (wasShown && shown(l)) {
+          QTextBlock block = view_->document()->lastBlock();
+          for (int i = 0; i < shownAfter && block.isValid(); ++i) block = block.previous();
+          QTextCursor c(block);
+          c.movePosition(QTextCursor::StartOfBlock);
+          c.movePosition(QTextCursor::EndOfBlock, QTextCursor::KeepAnchor);
+          c.insertHtml(html(l));  // replaces the line's text, the block stays
+        } else {
+          rebuild();
+        }
+        keepPosition(before);
+        return;
+      }
+      if (shown(l)) ++shownAfter;
+    }
+  }
+  lines_.push_back(Line{t, level, text, key});
+  bool dropped = false;
+  while (static_cast<int>(lines_.size()) > maxLines_) {
+    dropped = dropped || shown(lines_.front());
+    lines_.pop_front();
+  }
+  if (!shown(lines_.back())) return;
+  if (dropped) {
+    // The oldest shown line goes: remove its block, and keep a scrolled-back view on the same
+    // lines (one line higher up the document now).
+    QTextCursor c(view_->document()->firstBlock());
+    c.select(QTextCursor::BlockUnderCursor);
+    c.movePosition(QTextCursor::NextCharacter, QTextCursor::KeepAnchor);
+    c.removeSelectedText();
+  }
+  view_->appendHtml(html(lines_.back()));
+  keepPosition(dropped ? before - 1 : before);
+}
+
+void EventLog::keepPosition(int before) {
+  QScrollBar* bar = view_->verticalScrollBar();
+  if (follow_) bar->setValue(bar->maximum());
+  else bar->setValue(std::max(0, std::min(before, bar->maximum())));
+}
+
+void EventLog::rebuild() {
+  view_->clear();
+  QStringList blocks;
+  for (const Line& l : lines_)
+    if (shown(l)) blocks << html(l);
+  for (const QString& b : blocks) view_->appendHtml(b);
+  view_->verticalScrollBar()->setValue(view_->verticalScrollBar()->maximum());
+  follow_ = true;
+  follow_button_->setEnabled(false);
+}
+
+void EventLog::setMinimumLevel(Level level) {
+  minLevel_ = level;
+  const int i = filter_->findData(static_cast<int>(level));
+  if (i >= 0 && filter_->currentIndex() != i) filter_->setCurrentIndex(i);
+  rebuild();
+}
+
+void EventLog::followNewest() {
+  follow_ = true;
+  follow_button_->setEnabled(false);
+  view_->verticalScrollBar()->setValue(view_->verticalScrollBar()->maximum());
+}
+
+bool EventLog::contains(const QString& text) const { return count(text) > 0; }
+
+int EventLog::count(const QString& text) const {
+  int n = 0;
+  for (const Line& l : lines_)
+    if (l.text.contains(text)) ++n;
+  return n;
 }
 
 }  // namespace cmg::widgets

@@ -6,6 +6,8 @@
 
 #include <QAction>
 #include <QFileDialog>
+#include <QFileInfo>
+#include <QSettings>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
@@ -25,6 +27,7 @@ namespace cmg::widgets {
 namespace {
 enum Column { Name, Value, Unit, Range, Default, Description, ColumnCount };
 constexpr int kIndexRole = Qt::UserRole + 1;
+constexpr int kFullNameRole = Qt::UserRole + 2;
 
 QString rangeText(const core::ParamSpec& s) {
   if (s.type == core::ParamType::Bool) return QStringLiteral("true / false");
@@ -37,6 +40,20 @@ QString rangeText(const core::ParamSpec& s) {
   return QStringLiteral("%1 … %2").arg(std::isfinite(s.min) ? bound(s.min) : QStringLiteral("−∞"), bound(s.max));
 }
 }  // namespace
+
+QString ParameterPanel::tooltipFor(const core::ParameterRegistry& registry, std::size_t index) {
+  const core::ParamSpec& spec = registry.spec(index);
+  const QString unit = spec.unit.empty() ? tr("— (dimensionless)") : QString::fromStdString(spec.unit).toHtmlEscaped();
+  QString tip = QStringLiteral("<b>%1</b>").arg(QString::fromStdString(spec.name).toHtmlEscaped());
+  if (!spec.description.empty()) tip += QStringLiteral("<br>%1").arg(QString::fromStdString(spec.description).toHtmlEscaped());
+  tip += tr("<br>Unit: %1<br>Range: %2<br>Default: %3")
+             .arg(unit, rangeText(spec).toHtmlEscaped(),
+                  QString::fromStdString(registry.format(index, spec.defaultValue)).toHtmlEscaped());
+  tip += spec.assumed ? tr("<br><i>Assumed value</i> (not from the source paper; see RIGS.md)")
+                      : tr("<br>Value from the source (not an assumption)");
+  if (!spec.live) tip += tr("<br>Not live: set it before a run");
+  return tip;
+}
 
 ParameterPanel::ParameterPanel(QWidget* parent) : QWidget(parent) {
   filter_ = new QLineEdit(this);
@@ -160,8 +177,10 @@ void ParameterPanel::rebuild() {
       if (spec.assumed) description += tr(" (assumed value)");
       if (!spec.live) description += tr(" (not live: set before a run)");
       item->setText(Description, description);
-      item->setToolTip(Name, QString::fromStdString(spec.name));
-      item->setToolTip(Description, description);
+      item->setData(Name, kFullNameRole, QString::fromStdString(spec.name));
+      // Every column says what the parameter is: unit, range, default, description, assumption.
+      const QString tip = tooltipFor(*registry_, i);
+      for (int c = 0; c < ColumnCount; ++c) item->setToolTip(c, tip);
       items_.push_back(item);
     }
     tree_->expandAll();
@@ -200,7 +219,8 @@ void ParameterPanel::updateRow(std::size_t index) {
   item->setFont(Value, f);
   item->setFont(Name, f);
   item->setBackground(Value, changed ? QBrush(QColor(255, 240, 200)) : QBrush());
-  item->setToolTip(Value, changed ? tr("changed from default %1").arg(item->text(Default)) : QString());
+  const QString tip = tooltipFor(*registry_, index);
+  item->setToolTip(Value, changed ? tip + tr("<br><b>Changed</b> from the default %1").arg(item->text(Default).toHtmlEscaped()) : tip);
   updating_ = wasUpdating;
 }
 
@@ -216,7 +236,7 @@ void ParameterPanel::applyFilter(const QString& text) {
     for (int i = 0; i < item->childCount(); ++i) any |= visit(item->child(i));
     bool self = false;
     if (item->childCount() == 0) {
-      self = text.isEmpty() || item->toolTip(Name).contains(text, Qt::CaseInsensitive) ||
+      self = text.isEmpty() || item->data(Name, kFullNameRole).toString().contains(text, Qt::CaseInsensitive) ||
              item->text(Description).contains(text, Qt::CaseInsensitive);
     }
     const bool show = self || any;
@@ -360,14 +380,27 @@ void ParameterPanel::showMessage(const QString& text, bool error) {
   message_->setStyleSheet(error ? "color: #b00000; font-weight: bold;" : "color: #205020;");
 }
 
+void ParameterPanel::clearMessage() {
+  message_->clear();
+  message_->setStyleSheet(QString());
+}
+
+bool ParameterPanel::messageIsError() const { return !message_->text().isEmpty() && message_->styleSheet().contains("#b00000"); }
+
 void ParameterPanel::saveDialog() {
-  const QString path = QFileDialog::getSaveFileName(this, tr("Save parameter set"), QString(), tr("Parameter set (*.json)"));
+  QSettings settings;
+  QString path = QFileDialog::getSaveFileName(this, tr("Save parameter set"), settings.value(lastFolderKey()).toString(),
+                                              tr("Parameter set (*.json)"));
+  if (!path.isEmpty()) settings.setValue(lastFolderKey(), QFileInfo(path).absolutePath());
   QString error;
   if (!path.isEmpty() && !saveSet(path, &error)) QMessageBox::warning(this, tr("Save failed"), error);
 }
 
 void ParameterPanel::loadDialog() {
-  const QString path = QFileDialog::getOpenFileName(this, tr("Load parameter set"), QString(), tr("Parameter set (*.json)"));
+  QSettings settings;
+  const QString path = QFileDialog::getOpenFileName(this, tr("Load parameter set"), settings.value(lastFolderKey()).toString(),
+                                                    tr("Parameter set (*.json)"));
+  if (!path.isEmpty()) settings.setValue(lastFolderKey(), QFileInfo(path).absolutePath());
   QString error;
   if (!path.isEmpty() && !loadSet(path, true, &error) && !error.isEmpty())
     QMessageBox::warning(this, tr("Parameter set not loaded"), error);

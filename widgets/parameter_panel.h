@@ -8,7 +8,10 @@
 // stays. Values that differ from the default are bold on a tinted background. Edits are
 // undoable (Ctrl+Z / Ctrl+Shift+Z). Parameter sets are saved as { name: value } JSON; loading
 // one validates every entry first (all-or-nothing), then shows a diff against the current values
-// before anything is applied. Non-live parameters are greyed out while a run is going.
+// before anything is applied. Non-live parameters are greyed out while a run is going. Each row's
+// tooltip gives unit, range, default, description and whether the value is an assumption; the
+// red refusal line clears on the next accepted edit or when a run starts (clearMessage()). The
+// save/load dialogs open in the folder used last (QSettings).
 //
 // Contract for the applier: on success it has updated the registry passed to setRegistry().
 // Thread: GUI thread. The registry is owned by the caller and outlives the panel (or is replaced).
@@ -60,6 +63,15 @@ class ParameterPanel : public QWidget {
   QTreeWidgetItem* itemFor(const QString& name) const;
   /// The message line under the tree (last refusal or confirmation).
   QString message() const;
+  /// True while the message line shows a refusal (red).
+  bool messageIsError() const;
+  /// Clears the message line (a new run starts: an old refusal is not about it).
+  void clearMessage();
+  /// The tooltip of a parameter's row: name, description, unit, range, default, and whether the
+  /// value is an assumption (rich text).
+  static QString tooltipFor(const core::ParameterRegistry& registry, std::size_t index);
+  /// QSettings key of the folder the parameter-set dialogs opened last.
+  static QString lastFolderKey() { return QStringLiteral("dialogs/parameterSetFolder"); }
 
  Q_SIGNALS:
   /// A change went through (user edit, undo/redo or loaded set).

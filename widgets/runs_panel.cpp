@@ -5,6 +5,8 @@
 #include <QHeaderView>
 #include <QLabel>
 #include <QPushButton>
+#include <QFileInfo>
+#include <QSettings>
 #include <QTableWidget>
 #include <QVBoxLayout>
 
@@ -15,19 +17,25 @@ RunsPanel::RunsPanel(QWidget* parent) : QWidget(parent) {
   dir_->setWordWrap(true);
   overlay_ = new QLabel(this);
   overlay_->setObjectName("overlayLabel");
-  table_ = new QTableWidget(0, 6, this);
+  table_ = new QTableWidget(0, 7, this);
   table_->setObjectName("runTable");
-  table_->setHorizontalHeaderLabels({tr("Run"), tr("Rig"), tr("Sequence"), tr("Status"), tr("Duration [s]"), tr("Frames")});
+  table_->setHorizontalHeaderLabels({tr("Run"), tr("Rig"), tr("Sequence"), tr("Status"), tr("Checks"),
+                                     tr("Duration [s]"), tr("Frames")});
   table_->verticalHeader()->hide();
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->setSelectionMode(QAbstractItemView::SingleSelection);
   table_->horizontalHeader()->setStretchLastSection(true);
+  // The table gives way first: the buttons stay in sight at any dock height.
+  table_->setMinimumHeight(3 * table_->verticalHeader()->defaultSectionSize());
   auto* refresh = new QPushButton(tr("Refresh"), this);
+  refresh->setObjectName("refreshRunsButton");
   auto* overlay = new QPushButton(tr("Overlay on plots"), this);
   overlay->setObjectName("overlayButton");
   auto* clear = new QPushButton(tr("Clear overlay"), this);
   auto* exportButton = new QPushButton(tr("Export…"), this);
+  exportButton->setObjectName("exportRunButton");
+  clear->setObjectName("clearOverlayButton");
   for (QPushButton* b : {refresh, overlay, clear, exportButton}) b->setAutoDefault(false);
   auto* buttons = new QHBoxLayout;
   buttons->addWidget(refresh);
@@ -37,10 +45,13 @@ RunsPanel::RunsPanel(QWidget* parent) : QWidget(parent) {
   buttons->addWidget(exportButton);
   auto* box = new QVBoxLayout(this);
   box->setContentsMargins(2, 2, 2, 2);
-  box->addWidget(dir_);
-  box->addWidget(table_, 1);
-  box->addWidget(overlay_);
+  // Buttons first, under the folder line: a short dock cuts the table's rows, never the buttons.
+  auto* head = new QHBoxLayout;
+  head->addWidget(dir_, 1);
+  head->addWidget(overlay_);
+  box->addLayout(head);
   box->addLayout(buttons);
+  box->addWidget(table_, 1);
   connect(refresh, &QPushButton::clicked, this, &RunsPanel::refreshRequested);
   connect(overlay, &QPushButton::clicked, this, [this] {
     if (!selectedDir().isEmpty()) Q_EMIT overlayRequested(selectedDir());
@@ -52,9 +63,12 @@ RunsPanel::RunsPanel(QWidget* parent) : QWidget(parent) {
   connect(exportButton, &QPushButton::clicked, this, [this] {
     const QString dir = selectedDir();
     if (dir.isEmpty()) return;
-    const QString path = QFileDialog::getSaveFileName(this, tr("Export run"), QString(),
+    QSettings settings;
+    const QString path = QFileDialog::getSaveFileName(this, tr("Export run"), settings.value(lastFolderKey()).toString(),
                                                       tr("CSV (*.csv);;MATLAB (*.mat)"));
-    if (!path.isEmpty()) Q_EMIT exportRequested(dir, path);
+    if (path.isEmpty()) return;
+    settings.setValue(lastFolderKey(), QFileInfo(path).absolutePath());
+    Q_EMIT exportRequested(dir, path);
   });
 }
 
@@ -65,11 +79,12 @@ void RunsPanel::setRuns(const QVector<RunRow>& runs) {
   table_->setRowCount(runs.size());
   for (int r = 0; r < runs.size(); ++r) {
     const RunRow& run = runs[r];
-    const QStringList cols{run.id, run.rig, run.sequence, run.status,
+    const QStringList cols{run.id, run.rig, run.sequence, run.status, run.checks,
                            QString::number(run.duration_s, 'f', 1), QString::number(run.frames)};
     for (int c = 0; c < cols.size(); ++c) {
       auto* item = new QTableWidgetItem(cols[c]);
-      item->setToolTip(run.dir);
+      item->setToolTip(c == kChecksColumn && !run.checks.isEmpty() ? run.checks : run.dir);
+      if (c == kChecksColumn && run.checksFailed) item->setBackground(QColor(255, 190, 190));
       table_->setItem(r, c, item);
     }
   }

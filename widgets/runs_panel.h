@@ -1,6 +1,6 @@
 #pragma once
-// The runs panel: the recorded runs (newest first) with rig, sequence, status, duration and
-// frame count; overlay one on the live plots (dashed, same signal names, same time axis) or
+// The runs panel: the recorded runs (newest first) with rig, sequence, status, acceptance checks,
+// duration and frame count (the app refreshes it whenever a run's recording closes); overlay one on the live plots (dashed, same signal names, same time axis) or
 // clear the overlay; export one as CSV or MATLAB .mat. The panel only shows and requests — the
 // app reads and exports the recordings (core/recorder).
 //
@@ -24,6 +24,8 @@ struct RunRow {
   QString start;   ///< ISO time
   double duration_s = 0.0;
   qulonglong frames = 0;
+  QString checks;  ///< "5/5 pass", "FAIL 4/5: <name>", "—" (no checks or none judged)
+  bool checksFailed = false;
 };
 
 class RunsPanel : public QWidget {
@@ -36,6 +38,10 @@ class RunsPanel : public QWidget {
   /// "overlay: <id>" or empty.
   void setOverlayLabel(const QString& text);
   QTableWidget* table() const { return table_; }
+  /// Column of the acceptance checks ("5/5 pass").
+  static constexpr int kChecksColumn = 4;
+  /// QSettings key of the folder the export dialog used last.
+  static QString lastFolderKey() { return QStringLiteral("dialogs/runExportFolder"); }
   /// Directory of the selected run, or empty.
   QString selectedDir() const;
 

@@ -10,6 +10,8 @@
 #include <QHeaderView>
 #include <QLabel>
 #include <QProgressBar>
+#include <QScrollBar>
+#include <QSettings>
 #include <QPushButton>
 #include <QTableWidget>
 #include <QTreeWidget>
@@ -43,6 +45,7 @@ SequencePanel::SequencePanel(QWidget* parent) : QWidget(parent) {
   presets_->setObjectName("presetBox");
   presets_->setToolTip(tr("Maneuver presets shipped for this rig"));
   open_ = new QPushButton(tr("Open…"), this);
+  open_->setObjectName("openSequenceButton");
   title_ = new QLabel(tr("No sequence loaded"), this);
   title_->setObjectName("sequenceTitle");
   title_->setStyleSheet("font-weight: bold;");
@@ -65,7 +68,12 @@ SequencePanel::SequencePanel(QWidget* parent) : QWidget(parent) {
   checks_->verticalHeader()->hide();
   checks_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   checks_->horizontalHeader()->setStretchLastSection(true);
-  checks_->setMaximumHeight(150);
+  checks_->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  checks_->setSizeAdjustPolicy(QAbstractScrollArea::AdjustToContents);
+  verdict_ = new QLabel(this);
+  verdict_->setObjectName("verdictBanner");
+  verdict_->setWordWrap(true);
+  verdict_->hide();
 
   start_ = new QPushButton(tr("▶ Start run"), this);
   start_->setObjectName("startButton");
@@ -98,6 +106,7 @@ SequencePanel::SequencePanel(QWidget* parent) : QWidget(parent) {
   box->addLayout(buttons);
   box->addWidget(progress_);
   box->addWidget(state_);
+  box->addWidget(verdict_);
   box->addWidget(steps_, 1);
   box->addWidget(checks_);
   box->addWidget(description_);
@@ -106,16 +115,21 @@ SequencePanel::SequencePanel(QWidget* parent) : QWidget(parent) {
     const QString path = presets_->itemData(i).toString();
     if (!path.isEmpty()) Q_EMIT openRequested(path);
   });
-  connect(open_, &QPushButton::clicked, this, [this] {
-    const QString path = QFileDialog::getOpenFileName(this, tr("Open sequence"), QFileInfo(file_).path(),
-                                                      tr("Sequence (*.json)"));
-    if (!path.isEmpty()) Q_EMIT openRequested(path);
-  });
+  connect(open_, &QPushButton::clicked, this, &SequencePanel::openWithDialog);
   connect(start_, &QPushButton::clicked, this, &SequencePanel::startRequested);
   connect(pause_, &QPushButton::clicked, this, [this] { Q_EMIT pauseRequested(!paused_); });
   connect(step_, &QPushButton::clicked, this, &SequencePanel::stepRequested);
   connect(abort_, &QPushButton::clicked, this, &SequencePanel::abortRequested);
   setRunState(false, false, false, tr("not connected"));
+}
+
+void SequencePanel::openWithDialog() {
+  QSettings settings;
+  const QString start = settings.value(lastFolderKey(), file_.isEmpty() ? QString() : QFileInfo(file_).path()).toString();
+  const QString path = QFileDialog::getOpenFileName(this, tr("Open sequence"), start, tr("Sequence (*.json)"));
+  if (path.isEmpty()) return;
+  settings.setValue(lastFolderKey(), QFileInfo(path).absolutePath());
+  Q_EMIT openRequested(path);
 }
 
 void SequencePanel::setPresets(const QStringList& files) {
@@ -129,6 +143,16 @@ bool SequencePanel::selectPreset(const QString& fileName) {
     if (QFileInfo(presets_->itemData(i).toString()).fileName() == fileName) {
       presets_->setCurrentIndex(i);
       Q_EMIT openRequested(presets_->itemData(i).toString());
+      return true;
+    }
+  }
+  return false;
+}
+
+bool SequencePanel::showPreset(const QString& fileName) {
+  for (int i = 0; i < presets_->count(); ++i) {
+    if (QFileInfo(presets_->itemData(i).toString()).fileName() == fileName) {
+      presets_->setCurrentIndex(i);
       return true;
     }
   }
@@ -187,6 +211,8 @@ void SequencePanel::setSequence(const core::Sequence* sequence) {
     checks_->setItem(r, 2, new QTableWidgetItem(QStringLiteral("%1(%2) %3").arg(core::toString(c.stat), QString::fromStdString(c.signal), limitText(c))));
     checks_->setItem(r, 3, new QTableWidgetItem(tr("pending")));
   }
+  checks_->resizeColumnsToContents();
+  fitCheckTable();
   resetProgress();
 }
 
@@ -202,8 +228,75 @@ void SequencePanel::resetProgress() {
     checks_->item(r, 1)->setText(QStringLiteral("—"));
     checks_->item(r, 3)->setText(tr("pending"));
     checks_->item(r, 3)->setBackground(QBrush());
+    checks_->item(r, 3)->setToolTip(QString());
   }
   updateProgress();
+  updateVerdict();
+}
+
+void SequencePanel::fitCheckTable() {
+  // Every check in sight: the table is as tall as its rows (the dock scrolls, not the table).
+  int h = checks_->horizontalHeader()->height() + 2 * checks_->frameWidth() + 2;
+  for (int r = 0; r < checks_->rowCount(); ++r) h += checks_->rowHeight(r);
+  if (checks_->horizontalScrollBar()->isVisible()) h += checks_->horizontalScrollBar()->height();
+  checks_->setMinimumHeight(h);
+  checks_->setMaximumHeight(h + checks_->horizontalScrollBar()->sizeHint().height());
+}
+
+void SequencePanel::markCurrentStepEnded(const QString& status) {
+  // The step that was running when the run was cut short (the sequence itself may have closed
+  // it as "aborted" on a STOP: the user's word for it is "stopped").
+  QTreeWidgetItemIterator it(steps_);
+  for (; *it; ++it) {
+    const QVariant v = (*it)->data(0, kStepRole);
+    if (!v.isValid()) continue;
+    const QString text = (*it)->text(2);
+    const bool wasCurrent = v.toInt() == current_ && (text.startsWith(tr("running")) || text == QLatin1String("aborted"));
+    if (text.startsWith(tr("running")) || wasCurrent) (*it)->setText(2, status);
+  }
+}
+
+QString SequencePanel::verdictText() const { return verdict_->isHidden() ? QString() : verdict_->text(); }
+
+void SequencePanel::updateVerdict() {
+  // A verdict once every check is judged (or declared not judged): PASS n/n, or the first
+  // failed check with its value and limit, so the outcome is read without scrolling the table.
+  const int n = checks_->rowCount();
+  int pass = 0, fail = 0, notJudged = 0;
+  int firstFail = -1;
+  for (int r = 0; r < n; ++r) {
+    const QString t = checks_->item(r, 3)->text();
+    if (t == tr("PASS")) ++pass;
+    else if (t == tr("FAIL")) { ++fail; if (firstFail < 0) firstFail = r; }
+    else if (t == tr("not judged")) ++notJudged;
+  }
+  if (n == 0 || pass + fail + notJudged < n) {
+    verdict_->clear();
+    verdict_->hide();
+    return;
+  }
+  QString text;
+  QString style;
+  if (fail > 0) {
+    const auto& c = checkSpecs_[static_cast<std::size_t>(firstFail)];
+    text = tr("FAIL %1/%2 — %3 = %4, limit %5(%6) %7")
+               .arg(pass).arg(n)
+               .arg(QString::fromStdString(c.name), checks_->item(firstFail, 1)->text(),
+                    core::toString(c.stat), QString::fromStdString(c.signal), limitText(c));
+    if (fail > 1) text += tr(" (and %n more failed)", nullptr, fail - 1);
+    style = "color: white; background: #b00000; font-weight: bold; font-size: 13pt; padding: 4px;";
+  } else if (notJudged > 0) {
+    text = tr("NOT JUDGED — %1/%2 checks passed before the run stopped").arg(pass).arg(n);
+    const QString why = checks_->item(n - 1, 3)->toolTip();
+    if (!why.isEmpty()) text += QStringLiteral(": ") + why;
+    style = "color: black; background: #d8d8d8; font-weight: bold; font-size: 13pt; padding: 4px;";
+  } else {
+    text = tr("PASS %1/%2").arg(pass).arg(n);
+    style = "color: white; background: #207020; font-weight: bold; font-size: 13pt; padding: 4px;";
+  }
+  verdict_->setText(text);
+  verdict_->setStyleSheet(style);
+  verdict_->show();
 }
 
 void SequencePanel::markChecksNotJudged(const QString& why) {
@@ -214,6 +307,7 @@ void SequencePanel::markChecksNotJudged(const QString& why) {
     result->setToolTip(why);
     result->setBackground(QColor(235, 235, 235));
   }
+  updateVerdict();
 }
 
 void SequencePanel::setCurrentStep(int step, int iteration) {
@@ -259,6 +353,8 @@ void SequencePanel::setCheckResult(int check, bool pass, double value) {
   checks_->item(check, 1)->setText(QString::number(value, 'g', 5));
   checks_->item(check, 3)->setText(pass ? tr("PASS") : tr("FAIL"));
   checks_->item(check, 3)->setBackground(pass ? QColor(190, 240, 190) : QColor(255, 190, 190));
+  checks_->resizeColumnsToContents();
+  updateVerdict();
 }
 
 void SequencePanel::updateProgress() {

@@ -2,6 +2,9 @@
 // The sequence panel: open a sequence file or pick one of the rig's presets, see its steps (repeat
 // blocks indented) with the current one highlighted and the progress, and start / pause /
 // single-step / abort it; the acceptance checks and their results are listed at the end.
+// When the sequence ends, a verdict banner above the steps says PASS n/n, or FAIL with the failed
+// check's name, value and limit (or why the checks were not judged). After a STOP or an Abort
+// the step that was running reads "stopped" / "aborted", not "running".
 //
 // Start is deliberate: never the default button, and disabled unless the loop is armed (Idle).
 // The panel only shows and requests; the app's bridge runs the sequence through the control loop.
@@ -44,15 +47,30 @@ class SequencePanel : public QWidget {
   /// The run stopped before its sequence ended (STOP, fault, abort): checks still pending are
   /// shown as not judged, with `why`, instead of waiting for a result that will not come.
   void markChecksNotJudged(const QString& why);
+  /// The run ended early: the running step (if any) shows `status` ("stopped", "aborted").
+  void markCurrentStepEnded(const QString& status);
+  /// The verdict banner's text ("" while no verdict).
+  QString verdictText() const;
+  /// Shows a path in the Open… dialog's memory (the last folder a sequence was opened from).
+  static QString lastFolderKey() { return QStringLiteral("dialogs/sequenceFolder"); }
 
   QString currentFile() const { return file_; }
   int currentStep() const { return current_; }
   QTreeWidget* stepTree() const { return steps_; }
   QTableWidget* checkTable() const { return checks_; }
   QPushButton* startButton() const { return start_; }
+  QPushButton* pauseButton() const { return pause_; }
+  QPushButton* stepButton() const { return step_; }
+  QPushButton* abortButton() const { return abort_; }
+  QLabel* verdictLabel() const { return verdict_; }
+  /// What the Open… button does (the Run menu's "Open sequence…" too): a file dialog that starts
+  /// in the folder used last (remembered across sessions), then openRequested().
+  void openWithDialog();
   QComboBox* presetBox() const { return presets_; }
-  /// Selects a preset by file name ("single-loop.json"); false when absent.
+  /// Selects a preset by file name ("single-loop.json") and asks to open it; false when absent.
   bool selectPreset(const QString& fileName);
+  /// Shows a preset as the picker's choice without asking to open it (the caller opens it).
+  bool showPreset(const QString& fileName);
 
  Q_SIGNALS:
   void openRequested(const QString& path);
@@ -63,6 +81,8 @@ class SequencePanel : public QWidget {
 
  private:
   void updateProgress();
+  void updateVerdict();
+  void fitCheckTable();
 
   QComboBox* presets_;
   QLabel* title_;
@@ -70,6 +90,7 @@ class SequencePanel : public QWidget {
   QTreeWidget* steps_;
   QProgressBar* progress_;
   QLabel* state_;
+  QLabel* verdict_;
   QTableWidget* checks_;
   QPushButton* open_;
   QPushButton* start_;

@@ -57,12 +57,15 @@ StopPanel::StopPanel(QWidget* parent) : QWidget(parent) {
 StopPanel::~StopPanel() { qApp->removeEventFilter(this); }
 
 bool StopPanel::eventFilter(QObject* watched, QEvent* event) {
-  // While a run is live the key is STOP and nothing else: consumed here so it neither reaches an
-  // editor nor propagates (one press, one request). When idle it passes through (Esc still
-  // cancels dialogs), because there is nothing to stop.
-  if (runLive_ && event->type() == QEvent::KeyPress) {
+  // The key does what the button does, in every state: one press, one stop request (the app
+  // decides what a STOP means in that state — with nothing moving it latches nothing). It is
+  // consumed here so that it neither reaches an editor nor propagates. One exception: with
+  // nothing moving, Esc still closes an open dialog or popup (there is nothing to stop).
+  if (event->type() == QEvent::KeyPress) {
     auto* key = static_cast<QKeyEvent*>(event);
     if (QKeySequence(key->key() | key->modifiers()) == stopKey()) {
+      if (!runLive_ && (QApplication::activeModalWidget() || QApplication::activePopupWidget()))
+        return QWidget::eventFilter(watched, event);
       if (!key->isAutoRepeat()) Q_EMIT stopRequested();
       key->accept();
       return true;

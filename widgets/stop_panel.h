@@ -27,7 +27,8 @@ class StopPanel : public QWidget {
   ~StopPanel() override;
 
   /// `state`: the loop state name ("Idle", "Running", "Paused", "Stopping", "Faulted", ...);
-  /// `fault`: empty when no fault is latched. While Running/Paused/Stopping the STOP key is live.
+  /// `fault`: empty when no fault is latched. The STOP key always does what the button does;
+  /// only while nothing moves (not Running/Paused/Stopping) does Esc go to an open dialog first.
   void setSafety(const QString& state, const QString& fault, bool resetAllowed);
   QPushButton* stopButton() const { return stop_; }
   QPushButton* resetButton() const { return reset_; }

@@ -3,13 +3,22 @@
 add_library(cmg_gui STATIC
   event_text.cpp
   run_controller.cpp
+  run_recording.cpp
+  run_connect.cpp
+  run_guard.cpp
+  connect_progress.cpp
+  window_layout.cpp
+  help_dialogs.cpp
   rig_views.cpp
   envelope_feeder.cpp
   run_library.cpp
   status_panel.cpp
   main_window.cpp
+  main_window_menus.cpp
   run_gui.cpp
 )
 set_target_properties(cmg_gui PROPERTIES AUTOMOC ON)
+# Help -> About names the build type.
+target_compile_definitions(cmg_gui PRIVATE CMGLAB_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 target_include_directories(cmg_gui PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cmg_gui PUBLIC cmg_widgets cmg_rigs cmg_core Qt5::Widgets)

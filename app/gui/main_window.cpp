@@ -11,15 +11,20 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QScreen>
 #include <QScrollArea>
+#include <QGuiApplication>
 #include <QSettings>
 #include <QStatusBar>
 #include <QToolBar>
 
+#include "app/gui/connect_progress.h"
 #include "app/gui/envelope_feeder.h"
 #include "app/gui/rig_views.h"
 #include "app/gui/run_controller.h"
+#include "app/gui/run_guard.h"
 #include "app/gui/run_library.h"
+#include "app/gui/window_layout.h"
 #include "app/gui/status_panel.h"
 #include "core/common/resource_paths.h"
 #include "core/rigs/rig_catalog.h"
@@ -55,16 +60,14 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   runs_->setRunsDir(run_->runsDir());
   feeder_ = std::make_unique<EnvelopeFeeder>(envelope_);
 
-  QDockWidget* safetyDock = addDock(tr("Safety — STOP"), "safetyDock", stop_, Qt::RightDockWidgetArea, false);
-  QDockWidget* sequenceDock = addDock(tr("Sequence"), "sequenceDock", sequence_, Qt::RightDockWidgetArea);
-  QDockWidget* paramDock = addDock(tr("Parameters"), "parameterDock", params_, Qt::LeftDockWidgetArea);
-  QDockWidget* signalDock = addDock(tr("Signals"), "signalDock", signals_, Qt::LeftDockWidgetArea);
-  tabifyDockWidget(paramDock, signalDock);
-  paramDock->raise();
-  QDockWidget* logDock = addDock(tr("Event log"), "eventLogDock", log_, Qt::BottomDockWidgetArea);
-  QDockWidget* runsDock = addDock(tr("Runs"), "runsDock", runs_, Qt::BottomDockWidgetArea);
-  tabifyDockWidget(logDock, runsDock);
-  logDock->raise();
+  guard_ = std::make_unique<RunGuard>(run_, this);
+  connecting_ = new ConnectProgress(run_, this);
+  safetyDock_ = addDock(tr("Safety — STOP"), "safetyDock", stop_, Qt::RightDockWidgetArea, false);
+  sequenceDock_ = addDock(tr("Sequence"), "sequenceDock", sequence_, Qt::RightDockWidgetArea);
+  paramDock_ = addDock(tr("Parameters"), "parameterDock", params_, Qt::LeftDockWidgetArea);
+  signalDock_ = addDock(tr("Signals"), "signalDock", signals_, Qt::LeftDockWidgetArea);
+  logDock_ = addDock(tr("Event log"), "eventLogDock", log_, Qt::BottomDockWidgetArea);
+  runsDock_ = addDock(tr("Runs"), "runsDock", runs_, Qt::BottomDockWidgetArea);
   envelope_->hide();  // shown as a plot tab for the picosat rig (openRig)
 
   // Toolbar: rig selector and device connection.
@@ -91,18 +94,13 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   buildMenus();
 
   // ---- wiring ----
-  connect(rigBox_, qOverload<int>(&QComboBox::activated), this, [this](int) {
-    const QString error = openRig(rigBox_->currentText(), run_->deviceUrl());
-    if (!error.isEmpty()) showError(tr("Rig not opened"), error);
-  });
+  connect(rigBox_, qOverload<int>(&QComboBox::activated), this, [this](int) { switchRig(rigBox_->currentText()); });
   connect(deviceButton, &QPushButton::clicked, this, &MainWindow::chooseDevice);
-  connect(connect_, &QPushButton::clicked, this, [this] {
-    if (run_->connected()) {
-      run_->disconnectDevice();
-    } else {
-      const QString error = run_->connectDevice(run_->deviceUrl());
-      if (!error.isEmpty()) showError(tr("Device not connected"), error);
-    }
+  connect(connect_, &QPushButton::clicked, this, &MainWindow::toggleConnection);
+  connect(run_, &RunController::runClosed, this, &MainWindow::refreshRuns);
+  connect(connecting_, &ConnectProgress::finished, this, [this](const QString& error) {
+    if (!error.isEmpty() && error != tr("cancelled")) showError(tr("Device not connected"), error);
+    onStatus();
   });
   connect(signals_, &widgets::SignalList::signalActivated, plots_, &widgets::PlotTabs::addToCurrent);
   params_->setApplier([this](std::size_t index, double value) { return run_->requestParameter(index, value); });
@@ -117,6 +115,9 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   connect(run_, &RunController::logLine, this, [this](double t, int level, const QString& text) {
     log_->append(t, static_cast<widgets::EventLog::Level>(level), text);
   });
+  connect(run_, &RunController::logLineKeyed, this, [this](double t, int level, const QString& key, const QString& text) {
+    log_->append(t, static_cast<widgets::EventLog::Level>(level), text, key);
+  });
   connect(run_, &RunController::stepStarted, sequence_, &widgets::SequencePanel::setCurrentStep);
   connect(run_, &RunController::stepFinished, sequence_, &widgets::SequencePanel::setStepStatus);
   connect(run_, &RunController::checkResult, sequence_, &widgets::SequencePanel::setCheckResult);
@@ -128,11 +129,7 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
     const QString error = openSequence(path);
     if (!error.isEmpty()) showError(tr("Sequence not loaded"), error);
   });
-  connect(sequence_, &widgets::SequencePanel::startRequested, this, [this] {
-    sequence_->resetProgress();
-    const QString error = run_->start();
-    if (!error.isEmpty()) showError(tr("Run not started"), error);
-  });
+  connect(sequence_, &widgets::SequencePanel::startRequested, this, &MainWindow::startRun);
   connect(sequence_, &widgets::SequencePanel::pauseRequested, this, [this](bool p) { run_->pause(p); });
   connect(sequence_, &widgets::SequencePanel::stepRequested, this, [this] { run_->step(); });
   connect(sequence_, &widgets::SequencePanel::abortRequested, this, [this] { run_->abort(); });
@@ -157,16 +154,22 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
     if (run_->reset().isEmpty()) sequence_->resetProgress();
   });
 
-  resize(1400, 900);
-  // First-use proportions (a saved layout replaces them): the sequence panel wide enough for its
-  // buttons and check table, the STOP panel only as tall as it needs.
-  resizeDocks({safetyDock, sequenceDock, paramDock}, {400, 400, 300}, Qt::Horizontal);
-  resizeDocks({safetyDock, sequenceDock}, {stop_->sizeHint().height(), 600}, Qt::Vertical);
-  resizeDocks({logDock}, {220}, Qt::Vertical);
+  resetLayout();
   if (persist_) {
+    // A layout saved on a bigger screen (or a disconnected monitor) is not restored: the window
+    // would hang off this one, with STOP or the status bar out of sight.
     QSettings settings;
-    restoreGeometry(settings.value("window/geometry").toByteArray());
-    restoreState(settings.value("window/state").toByteArray());
+    const QRect fallback = geometry();
+    if (restoreGeometry(settings.value("window/geometry").toByteArray())) {
+      const QScreen* screen = QGuiApplication::screenAt(geometry().center());
+      if (screen && fitsInside(geometry(), screen->availableGeometry())) {
+        restoreState(settings.value("window/state").toByteArray());
+      } else {
+        setWindowState(Qt::WindowNoState);
+        setGeometry(fallback);
+        log_->append(-1, widgets::EventLog::Level::Info, tr("saved window layout does not fit this screen: default layout"));
+      }
+    }
   }
   const QString error = openRig(QString::fromStdString(options.rig), QString::fromStdString(options.device));
   if (!error.isEmpty()) log_->append(-1, widgets::EventLog::Level::Fault, error);
@@ -177,7 +180,82 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   }
 }
 
-MainWindow::~MainWindow() = default;
+MainWindow::~MainWindow() {
+  // The controller is destroyed after this window's members (it is a child): what it says while
+  // closing the last run must not reach them.
+  QObject::disconnect(run_, nullptr, this, nullptr);
+}
+
+void MainWindow::resetLayout() {
+  const QScreen* screen = this->screen() ? this->screen() : QGuiApplication::primaryScreen();
+  if (isMaximized() || isFullScreen()) showNormal();
+  if (screen) setGeometry(initialGeometry(screen->availableGeometry()));
+  applyDefaultLayout();
+}
+
+void MainWindow::applyDefaultLayout() {
+  // Every dock back in its place, shown, docked; then the proportions for this window size:
+  // the sequence panel wide enough for its buttons, the STOP panel only as tall as it needs.
+  const QList<QPair<QDockWidget*, Qt::DockWidgetArea>> places = {
+      {safetyDock_, Qt::RightDockWidgetArea}, {sequenceDock_, Qt::RightDockWidgetArea},
+      {paramDock_, Qt::LeftDockWidgetArea},   {signalDock_, Qt::LeftDockWidgetArea},
+      {logDock_, Qt::BottomDockWidgetArea},   {runsDock_, Qt::BottomDockWidgetArea}};
+  for (const auto& [dock, area] : places) {
+    dock->setFloating(false);
+    addDockWidget(area, dock, Qt::Vertical);
+    dock->show();
+  }
+  tabifyDockWidget(paramDock_, signalDock_);
+  paramDock_->raise();
+  tabifyDockWidget(logDock_, runsDock_);
+  logDock_->raise();
+  const DockSizes d = defaultDockSizes(size());
+  resizeDocks({safetyDock_, sequenceDock_, paramDock_}, {d.rightWidth, d.rightWidth, d.leftWidth}, Qt::Horizontal);
+  resizeDocks({safetyDock_, sequenceDock_}, {stop_->sizeHint().height(), height()}, Qt::Vertical);
+  resizeDocks({logDock_}, {d.bottomHeight}, Qt::Vertical);
+}
+
+QAction* MainWindow::runAction(const QString& name) const { return actions_.value(name, nullptr); }
+
+void MainWindow::switchRig(const QString& rig) {
+  if (rig == run_->rig() && run_->connected()) return;
+  if (!guard_->confirmLeave(tr("Abort the running maneuver and switch to %1?").arg(rig), tr("rig switch to %1").arg(rig))) {
+    rigBox_->setCurrentText(run_->rig());  // the combo shows the rig that is still running
+    return;
+  }
+  const QString error = openRig(rig, run_->deviceUrl());
+  if (!error.isEmpty()) showError(tr("Rig not opened"), error);
+}
+
+void MainWindow::toggleConnection() {
+  if (run_->connected()) {
+    if (!guard_->confirmLeave(tr("Abort the running maneuver and disconnect %1?").arg(run_->deviceUrl()),
+                              tr("disconnect from %1").arg(run_->deviceUrl())))
+      return;
+    run_->disconnectDevice();
+  } else {
+    connectTo(run_->deviceUrl());
+  }
+  onStatus();
+}
+
+void MainWindow::connectTo(const QString& url) {
+  if (url.trimmed().isEmpty() || url.trimmed() == QLatin1String("sim")) {
+    const QString error = run_->connectDevice(url);
+    if (!error.isEmpty()) showError(tr("Device not connected"), error);
+    onStatus();
+    return;
+  }
+  connecting_->begin(url);
+  onStatus();
+}
+
+void MainWindow::startRun() {
+  sequence_->resetProgress();
+  params_->clearMessage();  // an old refusal is not about this run
+  const QString error = run_->start();
+  if (!error.isEmpty()) showError(tr("Run not started"), error);
+}
 
 QDockWidget* MainWindow::addDock(const QString& title, const QString& name, QWidget* panel,
                                  Qt::DockWidgetArea area, bool scrolls) {
@@ -200,23 +278,6 @@ QDockWidget* MainWindow::addDock(const QString& title, const QString& name, QWid
   return dock;
 }
 
-void MainWindow::buildMenus() {
-  QMenu* file = menuBar()->addMenu(tr("&File"));
-  QAction* exportPlot = file->addAction(tr("&Export current plot…"), plots_, &widgets::PlotTabs::exportWithDialog);
-  exportPlot->setObjectName("exportPlotAction");
-  exportPlot->setShortcut(QKeySequence(tr("Ctrl+E")));
-  file->addSeparator();
-  file->addAction(tr("&Quit"), this, &QWidget::close, QKeySequence::Quit);
-  QMenu* runMenu = menuBar()->addMenu(tr("&Run"));
-  runMenu->addAction(tr("Device…"), this, &MainWindow::chooseDevice);
-  runMenu->addAction(tr("Disconnect"), this, [this] { run_->disconnectDevice(); });
-  runMenu->addSeparator();
-  runMenu->addAction(tr("STOP (software stop)\t%1").arg(widgets::StopPanel::stopKey().toString(QKeySequence::NativeText)),
-                     this, [this] { run_->stop(); });
-  QMenu* view = menuBar()->addMenu(tr("&View"));
-  for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
-}
-
 QString MainWindow::openRig(const QString& rig, const QString& device) {
   QString error = run_->setRig(rig);
   if (!error.isEmpty()) return error;
@@ -236,10 +297,13 @@ QString MainWindow::openRig(const QString& rig, const QString& device) {
     feeder_->update(*run_->parameters(), true);
   }
   error = run_->connectDevice(device);
-  // Open the paper's maneuver ready to start (a lab user should not need the docs for it).
+  // Open the paper's maneuver ready to start (a lab user should not need the docs for it); what
+  // the user tuned for this rig earlier in the session stays.
   for (const QString& p : presets) {
     if (QFileInfo(p).completeBaseName().contains("single-loop")) {
-      sequence_->selectPreset(QFileInfo(p).fileName());
+      sequence_->showPreset(QFileInfo(p).fileName());
+      const QString seqError = openSequence(p, true);
+      if (!seqError.isEmpty()) log_->append(-1, widgets::EventLog::Level::Fault, seqError);
       break;
     }
   }
@@ -247,8 +311,8 @@ QString MainWindow::openRig(const QString& rig, const QString& device) {
   return error;
 }
 
-QString MainWindow::openSequence(const QString& path) {
-  const QString error = run_->loadSequence(path);
+QString MainWindow::openSequence(const QString& path, bool keepTuned) {
+  const QString error = run_->loadSequence(path, keepTuned);
   if (!error.isEmpty()) {
     log_->append(-1, widgets::EventLog::Level::Fault, error);
     return error;
@@ -315,16 +379,20 @@ void MainWindow::onStatus() {
   // After a run has ended, Start arms a fresh run from the initial state (still a deliberate
   // press); a latched fault in a live loop needs Reset first.
   const bool armed = run_->connected() && (run_->runEnded() || st == core::LoopState::Idle);
-  stop_->setSafety(run_->stateName(), run_->faultLatched() ? run_->faultText() : QString(),
+  // A run that has ended (Abort, or a STOP closed by Reset) has no latched fault to show: Start
+  // works, and a banner saying otherwise would contradict it.
+  stop_->setSafety(run_->stateName(), run_->faultLatched() && live ? run_->faultText() : QString(),
                    live && st == core::LoopState::Faulted);
   QString text = tr("%1 — %2").arg(run_->stateName(), run_->connected() ? run_->deviceUrl() : tr("not connected"));
   sequence_->setRunState(armed, running, paused, text);
   if (run_->faultLatched() || st == core::LoopState::Aborted)
     sequence_->markChecksNotJudged(tr("the run stopped before the sequence ended (%1)")
-                                       .arg(run_->faultLatched() ? run_->faultText() : run_->stateName()));
+                                       .arg(!run_->endCause().isEmpty() ? run_->endCause() : run_->stateName()));
+  if (!run_->interruption().isEmpty() && st != core::LoopState::Running && st != core::LoopState::Paused)
+    sequence_->markCurrentStepEnded(run_->interruption());
   params_->setRunning(running || paused);
   connect_->setText(run_->connected() ? tr("Disconnect") : tr("Connect"));
-  if (run_->runEnded()) refreshRuns();
+  syncRunActions();
   deviceLabel_->setText(tr(" Device: %1 ").arg(run_->deviceUrl()));
   status_->update(*run_);
 }
@@ -332,9 +400,10 @@ void MainWindow::onStatus() {
 void MainWindow::chooseDevice() {
   widgets::DeviceDialog dialog(run_->deviceUrl(), this);
   if (dialog.exec() != QDialog::Accepted) return;
-  const QString error = run_->connectDevice(dialog.url());
-  if (!error.isEmpty()) showError(tr("Device not connected"), error);
-  onStatus();
+  if (!guard_->confirmLeave(tr("Abort the running maneuver and connect to %1?").arg(dialog.url()),
+                            tr("device change to %1").arg(dialog.url())))
+    return;
+  connectTo(dialog.url());
 }
 
 void MainWindow::showError(const QString& title, const QString& text) {
@@ -347,6 +416,10 @@ void MainWindow::showError(const QString& title, const QString& text) {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
+  if (!guard_->confirmLeave(tr("Abort the running maneuver and close cmglab?"), tr("window closed"))) {
+    event->ignore();
+    return;
+  }
   if (persist_) {
     QSettings settings;
     settings.setValue("window/geometry", saveGeometry());

@@ -1,18 +1,24 @@
 #pragma once
 // The cmglab main window. It only lays out and wires: one class per panel (widgets/), the
-// RunController bridge to the control thread, the status bar. Docks (parameters, signals,
-// sequence, safety/STOP, event log, runs) are saved and restored with QSettings; the picosat 3D
-// envelope view is a tab of the central plot area.
+// RunController bridge to the control thread, RunGuard (asks before a live run is left), the
+// status bar. Docks (parameters, signals, sequence, safety/STOP, event log, runs) are saved and
+// restored with QSettings — only when the saved window still fits the screen; the first start
+// sizes the window from the screen's available geometry (window_layout.h), and View → Reset
+// layout goes back to that. The picosat 3D envelope view is a tab of the central plot area.
+// Menus: File, Run (Start F5, Pause F6, Single step F10, Abort Shift+F5, Reset fault, Connect,
+// Open sequence, STOP Esc), View, Help (shortcuts, About).
 //
 // Thread: GUI thread.
 
 #include <memory>
 
+#include <QHash>
 #include <QMainWindow>
 #include <QString>
 
 #include "app/gui/run_gui.h"
 
+class QAction;
 class QComboBox;
 class QDockWidget;
 class QLabel;
@@ -31,9 +37,11 @@ class StopPanel;
 
 namespace cmg::app {
 
+class ConnectProgress;
 class EnvelopeFeeder;
 struct LoadedRun;
 class RunController;
+class RunGuard;
 class StatusPanel;
 
 class MainWindow : public QMainWindow {
@@ -44,9 +52,11 @@ class MainWindow : public QMainWindow {
 
   /// Switches rig (disconnects), re-arms on `device`, loads the rig's default preset.
   QString openRig(const QString& rig, const QString& device = QStringLiteral("sim"));
-  QString openSequence(const QString& path);
+  /// `keepTuned`: see RunController::loadSequence (the rig's default preset).
+  QString openSequence(const QString& path, bool keepTuned = false);
 
   RunController* run() const { return run_; }
+  ConnectProgress* connectProgress() const { return connecting_; }
   widgets::PlotTabs* plots() const { return plots_; }
   widgets::ParameterPanel* parameterPanel() const { return params_; }
   widgets::SequencePanel* sequencePanel() const { return sequence_; }
@@ -58,6 +68,11 @@ class MainWindow : public QMainWindow {
   /// Overlays the recorded run at `dir` on the live strip charts. Returns "" or the error.
   QString overlayRun(const QString& dir);
   void refreshRuns();
+  /// View → Reset layout: the first-start size for this screen and the default docks.
+  void resetLayout();
+  /// The Run menu's actions by name ("start", "pause", "step", "abort", "reset", "connect",
+  /// "openSequence", "stop"), nullptr when unknown (tests, and the shortcut list).
+  QAction* runAction(const QString& name) const;
 
  protected:
   void closeEvent(QCloseEvent* event) override;
@@ -66,7 +81,16 @@ class MainWindow : public QMainWindow {
   /// `scrolls`: the panel scrolls inside its dock (false: the dock is never smaller than it).
   QDockWidget* addDock(const QString& title, const QString& name, QWidget* panel,
                        Qt::DockWidgetArea area, bool scrolls = true);
-  void buildMenus();
+  void buildMenus();  // main_window_menus.cpp
+  void applyDefaultLayout();
+  /// Asks first when a run is live; switches the rig on yes (or when nothing is live).
+  void switchRig(const QString& rig);
+  void toggleConnection();
+  /// Connects to `url`: the simulated twin at once, a device through ConnectProgress.
+  void connectTo(const QString& url);
+  void startRun();
+  /// Run menu actions enabled like the buttons they mirror.
+  void syncRunActions();
   void onArmed();
   void onFrame();
   void onStatus();
@@ -86,9 +110,18 @@ class MainWindow : public QMainWindow {
   std::unique_ptr<LoadedRun> overlay_;
   StatusPanel* status_;
   std::unique_ptr<EnvelopeFeeder> feeder_;
+  std::unique_ptr<RunGuard> guard_;
+  ConnectProgress* connecting_;
+  QDockWidget* safetyDock_;
+  QDockWidget* sequenceDock_;
+  QDockWidget* paramDock_;
+  QDockWidget* signalDock_;
+  QDockWidget* logDock_;
+  QDockWidget* runsDock_;
   QComboBox* rigBox_;
   QPushButton* connect_;
   QLabel* deviceLabel_;
+  QHash<QString, QAction*> actions_;
   bool persist_;
 };
 

@@ -27,6 +27,9 @@ RunController::RunController(QObject* parent) : QObject(parent) {
 
 RunController::~RunController() {
   timer_.stop();
+  if (pending_) abandoned_.push_back(std::move(pending_));
+  for (auto& a : abandoned_) a->result.wait();  // at most a connect timeout
+  reapAbandoned();
   if (loop_) {
     loop_->post(core::CommandType::Quit);
     loop_->join();
@@ -42,6 +45,17 @@ QString RunController::setRig(const QString& rig) {
     teardown();
     rig_ = rig;
     params_ = std::move(params);
+    // Values tuned for this rig earlier in the session come back (kept per rig, not per run).
+    QStringList restored;
+    for (const auto& [name, value] : tuned_[rig_]) {
+      const auto index = params_.find(name);
+      if (!index || !params_.validate(*index, value).empty() || params_.value(*index) == value) continue;
+      params_.set(*index, value);
+      restored << QStringLiteral("%1 = %2").arg(QString::fromStdString(name),
+                                                QString::fromStdString(params_.format(*index, value)));
+    }
+    if (!restored.isEmpty())
+      Q_EMIT logLine(-1, 0, tr("%1: values tuned earlier this session restored: %2").arg(rig_, restored.join(", ")));
     // Before anything else hears of the new rig: views holding indices into the old registry
     // (the parameter panel) must rebuild first.
     Q_EMIT parametersReplaced();
@@ -60,7 +74,7 @@ QString RunController::setRig(const QString& rig) {
   }
 }
 
-QString RunController::loadSequence(const QString& path) {
+QString RunController::loadSequence(const QString& path, bool keepTuned) {
   if (rig_.isEmpty()) return tr("select a rig first");
   if (loop_ && !(ended_ || status_.state == core::LoopState::Idle))
     return tr("a run is in progress: abort it before loading another sequence");
@@ -71,7 +85,25 @@ QString RunController::loadSequence(const QString& path) {
                              rig_.toStdString() + "'");
     // Validate the "set" values against a copy first: a bad entry changes nothing.
     core::ParameterRegistry check = params_;
-    for (const auto& [index, value] : core::sequenceParameterValues(*seq, check)) check.set(index, value);
+    const auto sets = core::sequenceParameterValues(*seq, check);
+    for (const auto& [index, value] : sets) check.set(index, value);
+    auto& tuned = tuned_[rig_];
+    if (keepTuned) {
+      // The rig's default preset opened with the rig: what the user tuned stays.
+      QStringList kept;
+      for (const auto& [index, value] : sets) {
+        const auto it = tuned.find(check.spec(index).name);
+        if (it == tuned.end() || it->second == value || !check.validate(index, it->second).empty()) continue;
+        check.set(index, it->second);
+        kept << QStringLiteral("%1 = %2").arg(QString::fromStdString(it->first),
+                                              QString::fromStdString(check.format(index, it->second)));
+      }
+      if (!kept.isEmpty())
+        Q_EMIT logLine(-1, 0, tr("kept your tuned %1 over the sequence's values").arg(kept.join(", ")));
+    } else {
+      // A sequence opened on purpose: its values replace what was tuned before.
+      for (const auto& [index, value] : sets) tuned.erase(check.spec(index).name);
+    }
     params_ = std::move(check);
     sequence_ = seq;
     sequenceFile_ = path;
@@ -92,18 +124,42 @@ QString RunController::connectDevice(const QString& url) {
 QString RunController::arm() {
   teardown();
   try {
-    auto rig = core::makeRig(rig_.toStdString());
-    auto device = core::makeDevice(url_.toStdString(), *rig);
-    auto session = std::make_unique<core::ControlSession>(std::move(rig), std::move(device), params_, rateHz_);
-    session->configure();
-    if (sequence_) {
-      // A fresh copy per run: binding writes indices into it, and the old session may still
-      // reference the previous one until it is destroyed.
-      auto seq = std::make_shared<core::Sequence>(core::parseSequenceFile(sequenceFile_.toStdString()));
-      for (const auto& iv : seq->initial) session->setInitial(iv.name, iv.value.get<double>());
-      session->loadSequence(seq, true);
-    }
-    session->activate();
+    installSession(buildSession(sessionSpec()));
+  } catch (const std::exception& e) {
+    Q_EMIT statusChanged();
+    return QString::fromUtf8(e.what());
+  }
+  return afterArm();
+}
+
+RunController::SessionSpec RunController::sessionSpec() const {
+  SessionSpec spec;
+  spec.rig = rig_.toStdString();
+  spec.url = url_.toStdString();
+  if (sequence_) spec.sequenceFile = sequenceFile_.toStdString();
+  spec.params = params_;
+  spec.rateHz = rateHz_;
+  return spec;
+}
+
+std::unique_ptr<core::ControlSession> RunController::buildSession(const SessionSpec& spec) {
+  auto rig = core::makeRig(spec.rig);
+  auto device = core::makeDevice(spec.url, *rig);
+  auto session = std::make_unique<core::ControlSession>(std::move(rig), std::move(device), spec.params, spec.rateHz);
+  session->configure();
+  if (!spec.sequenceFile.empty()) {
+    // A fresh copy per run: binding writes indices into it, and the old session may still
+    // reference the previous one until it is destroyed.
+    auto seq = std::make_shared<core::Sequence>(core::parseSequenceFile(spec.sequenceFile));
+    for (const auto& iv : seq->initial) session->setInitial(iv.name, iv.value.get<double>());
+    session->loadSequence(seq, true);
+  }
+  session->activate();
+  return session;
+}
+
+void RunController::installSession(std::unique_ptr<core::ControlSession> session) {
+  try {
     core::ControlLoopConfig config;
     // A real device runs on the wall clock whatever the preview setting: its firmware does.
     config.realtime = realtime_ || !session->device().isSimulated();
@@ -131,17 +187,26 @@ QString RunController::arm() {
     session_ = std::move(session);
     loop_ = std::move(loop);
     loop_->start();
-  } catch (const std::exception& e) {
+  } catch (...) {
     loop_.reset();
     if (session_) session_->deactivate();
     session_.reset();
     consumer_ = nullptr;
     recordConsumer_ = nullptr;
-    Q_EMIT statusChanged();
-    return QString::fromUtf8(e.what());
+    throw;
   }
+}
+
+QString RunController::afterArm() {
   ended_ = false;
   quitting_ = false;
+  startPosted_ = false;
+  rearmPending_ = false;
+  abortPosted_ = false;
+  overrunT_ = -1.0;
+  overrunTotal_ = -1.0;
+  interruption_.clear();
+  endCause_.clear();
   status_ = {};
   faultText_.clear();
   Q_EMIT logLine(-1, 0, tr("armed %1 on %2 at %3 Hz%4").arg(rig_, url_).arg(rateHz_)
@@ -152,16 +217,17 @@ QString RunController::arm() {
 }
 
 void RunController::teardown() {
-  if (loop_ && recorder_) {
-    // A recorded run being torn down (rig change): let it end through its controlled stop.
-    loop_->post(core::CommandType::Quit);
-  }
+  if (pending_) cancelConnect();
   if (loop_) {
-    // Only called when nothing moves (Idle, ended) or on rig change: Quit from Idle is immediate;
-    // from a moving state the loop finishes the controlled stop first.
+    // Quit from Idle is immediate; from a moving state (a rig switch the user agreed to) the
+    // loop finishes the controlled stop first.
     loop_->post(core::CommandType::Quit);
     loop_->join();
     if (recorder_) {
+      // A recorded run being left: its events and its end state go into its recording.
+      status_ = loop_->status();
+      status_.state = loop_->state();
+      if (status_.state == core::LoopState::Aborted && endCause_.isEmpty()) endCause_ = tr("the loop was closed");
       drainEvents();
     } else if (consumer_) {
       // Armed but never started (re-armed for a new sequence, rig change): its Idle → Finished
@@ -179,6 +245,8 @@ void RunController::teardown() {
   session_.reset();
   ended_ = false;
   quitting_ = false;
+  startPosted_ = false;
+  rearmPending_ = false;
 }
 
 void RunController::disconnectDevice() {
@@ -195,74 +263,41 @@ void RunController::disconnectDevice() {
 
 QString RunController::start() {
   if (!connected()) return tr("not connected: connect a device first");
-  if (ended_) {  // the previous run ended: a new run starts from the initial state
+  if (ended_ || rearmPending_) {
+    // The previous run ended (or was STOPped and re-armed): a new run, from the initial state at
+    // run time 0, with its own recording.
     const QString error = arm();
     if (!error.isEmpty()) return error;
   }
-  if (status_.state != core::LoopState::Idle && loop_ && !loop_->done()) {
-    // status_ may lag one publish interval behind; the loop refuses a wrong Start itself.
-  }
+  if (!loop_ || loop_->done()) return tr("not armed");
+  if (runLive()) return tr("a run is already going");
+  interruption_.clear();
+  endCause_.clear();
+  abortPosted_ = false;
   if (!recorder_) {
     const QString error = startRecording();
     if (!error.isEmpty()) Q_EMIT logLine(-1, 2, tr("not recording: %1").arg(error));
   }
   if (!loop_->post(core::CommandType::Start)) return tr("command queue full");
+  startPosted_ = true;
   return {};
 }
 
-QString RunController::startRecording() {
-  if (!loop_ || !recordConsumer_ || !session_) return tr("not armed");
-  try {
-    core::RunInfoInput info;
-    info.rig = rig_.toStdString();
-    info.device = url_.toStdString();
-    if (sequence_) {
-      info.sequence = sequence_->name;
-      info.sequenceFile = sequenceFile_.toStdString();
-    }
-    info.period_s = session_->dt();
-    info.realtime = realtime_ || !session_->device().isSimulated();
-    core::EventNames names;
-    names.params = &session_->parameters();
-    names.limits = session_->rig().limits();
-    names.sequence = session_->sequence();
-    recorder_ = std::make_unique<core::Recorder>(runsDir_.toStdString(), info, loop_->frameLayout(),
-                                                 session_->parameters(), names, *recordConsumer_);
-    recorder_->start();
-    lastRunDir_ = QString::fromStdString(recorder_->dir());
-    Q_EMIT logLine(-1, 0, tr("recording to %1").arg(lastRunDir_));
-  } catch (const std::exception& e) {
-    recorder_.reset();
-    return QString::fromUtf8(e.what());
-  }
-  return {};
+bool RunController::runLive() const {
+  if (!loop_ || loop_->done() || ended_) return false;
+  if (startPosted_) return true;
+  const core::LoopState st = status_.state;
+  return st == core::LoopState::Running || st == core::LoopState::Paused || st == core::LoopState::Stopping;
 }
 
-void RunController::finishRecording() {
-  if (!recorder_) return;
-  // Status for meta.json: the loop's end state, "failed" when a check failed.
-  std::string status = "completed";
-  nlohmann::json summary = nlohmann::json::object();
-  if (session_) {
-    nlohmann::json checks = nlohmann::json::array();
-    bool allPass = true;
-    for (const auto& c : session_->checks().results()) {
-      checks.push_back({{"name", c.name}, {"pass", c.pass},
-                        {"value", std::isfinite(c.value) ? nlohmann::json(c.value) : nlohmann::json()},
-                        {"limit", c.limitText()}});
-      allPass = allPass && c.pass;
-    }
-    summary["checks"] = checks;
-    if (session_->fault() != core::FaultCode::None) status = "aborted";
-    else if (!allPass) status = "failed";
-  }
-  if (status_.state == core::LoopState::Aborted) status = "aborted";
-  try {
-    recorder_->finish(status, summary);
-  } catch (const std::exception& e) {
-    Q_EMIT logLine(-1, 2, tr("recording not finished cleanly: %1").arg(QString::fromUtf8(e.what())));
-  }
-  recorder_.reset();
+void RunController::abortFor(const QString& cause) {
+  if (!loop_ || loop_->done()) return;
+  if (!runLive() && !recorder_) return;  // armed, never started: nothing to abort
+  abortPosted_ = true;
+  interruption_ = QStringLiteral("aborted");
+  endCause_ = cause;
+  Q_EMIT logLine(status_.t, 1, tr("run aborted: %1").arg(cause));
+  loop_->post(core::CommandType::Abort);
 }
 
 QString RunController::pause(bool paused) {
@@ -278,13 +313,21 @@ QString RunController::step() {
 }
 
 QString RunController::abort() {
-  if (!loop_) return tr("not connected");
-  loop_->post(core::CommandType::Abort);
+  if (!loop_ || loop_->done()) return tr("nothing is running");
+  abortFor(tr("Abort pressed"));
   return {};
 }
 
 QString RunController::stop() {
-  if (!loop_ || loop_->done()) return tr("nothing is running");
+  const core::LoopState st = status_.state;
+  // A latched fault keeps its safe stop serviced: STOP again is harmless there, and it must not
+  // be refused while Stopping (a second STOP escalates to motors-off in the core).
+  const bool moving = runLive() || st == core::LoopState::Faulted;
+  if (!loop_ || loop_->done() || !moving) {
+    const QString why = tr("STOP: nothing is moving (%1), nothing latched").arg(stateName());
+    Q_EMIT logLine(-1, 0, why);
+    return why;
+  }
   loop_->post(core::CommandType::Stop);
   return {};
 }
@@ -297,18 +340,43 @@ QString RunController::reset() {
 
 QString RunController::requestParameter(std::size_t index, double value) {
   if (index >= params_.size()) return tr("bad parameter index");
-  if (loop_ && !loop_->done()) {
-    const std::string reason = loop_->requestParameter(index, value);
-    if (!reason.empty()) return QString::fromStdString(reason);
-  } else {
-    const std::string reason = params_.validate(index, value);
-    if (!reason.empty()) return QString::fromStdString(reason);
+  const double before = params_.value(index);
+  // With a loop the edit is stamped at its tick and reported by the loop's own events (applied
+  // or refused); between runs there is no loop, and the log hears of it from here.
+  const bool loop = loop_ && !loop_->done();
+  const std::string reason = loop ? loop_->requestParameter(index, value) : params_.validate(index, value);
+  if (!reason.empty()) {
+    if (!loop) logEdit(index, before, value, QString::fromStdString(reason));
+    return QString::fromStdString(reason);
   }
   params_.set(index, value);  // the next arm starts with it too
+  tuned_[rig_][params_.spec(index).name] = value;
+  if (!loop) logEdit(index, before, value, QString());
   return {};
 }
 
+void RunController::logEdit(std::size_t index, double before, double value, const QString& refused) {
+  const auto& spec = params_.spec(index);
+  auto text = [&](double v) {
+    QString s = QString::fromStdString(params_.format(index, v));
+    if (!spec.unit.empty()) s += ' ' + QString::fromStdString(spec.unit);
+    return s;
+  };
+  const QString name = QString::fromStdString(spec.name);
+  if (!refused.isEmpty())
+    Q_EMIT logLine(-1, 1, tr("parameter %1 = %2 refused: %3").arg(name, text(value), refused));
+  else
+    Q_EMIT logLine(-1, 0, tr("parameter %1: %2 → %3 (between runs: the next run starts with it)")
+                              .arg(name, text(before), text(value)));
+}
+
+std::map<std::string, double> RunController::tunedValues(const QString& rig) const {
+  const auto it = tuned_.find(rig);
+  return it == tuned_.end() ? std::map<std::string, double>{} : it->second;
+}
+
 QString RunController::stateName() const {
+  if (pending_) return tr("Connecting");
   if (!loop_) return connected() ? stateTitle(status_.state) : tr("Disconnected");
   return stateTitle(status_.state);
 }
@@ -334,6 +402,10 @@ void RunController::drainEvents() {
   if (!consumer_ || !session_) return;
   core::Event e;
   while (consumer_->events().tryPop(e)) {
+    if (e.code == core::EventCode::Overrun) {
+      reportOverrun(e);
+      continue;
+    }
     const EventLine line = describeEvent(e, *session_);
     Q_EMIT logLine(e.t, line.level, line.text);
     switch (e.code) {
@@ -347,11 +419,42 @@ void RunController::drainEvents() {
         if (e.index < params_.size() && params_.validate(e.index, e.b).empty()) params_.set(e.index, e.b);
         Q_EMIT parameterApplied(static_cast<int>(e.index), e.b);
         break;
-      case core::EventCode::FaultLatched: faultText_ = line.text.mid(line.text.indexOf(':') + 2); break;
-      case core::EventCode::FaultReset: faultText_.clear(); break;
+      case core::EventCode::FaultLatched:
+        faultText_ = line.text.mid(line.text.indexOf(':') + 2);
+        if (interruption_.isEmpty()) interruption_ = QStringLiteral("stopped");
+        if (endCause_.isEmpty()) endCause_ = faultText_;
+        break;
+      case core::EventCode::StopRequested:
+        if (interruption_.isEmpty()) interruption_ = QStringLiteral("stopped");
+        if (endCause_.isEmpty()) endCause_ = tr("STOP");
+        break;
+      case core::EventCode::FaultReset:
+        // Re-armed: the STOPped run is over (as `cmglab run` would record it) and the loop now
+        // waits in Idle; the next Start is a fresh run.
+        if (recorder_) finishRecording("aborted");
+        rearmPending_ = true;
+        faultText_.clear();
+        break;
+      case core::EventCode::CommandRefused:
+        if (static_cast<core::CommandType>(e.index) == core::CommandType::Start) startPosted_ = false;
+        break;
       default: break;
     }
   }
+}
+
+void RunController::reportOverrun(const core::Event& e) {
+  // The loop reports overruns at most once a second (a = skipped at this tick, b = total); the
+  // log shows how many happened since the previous report, on one line that updates.
+  const double since = overrunTotal_ < 0 ? e.a : e.b - overrunTotal_;
+  const double span = overrunT_ < 0 ? 1.0 : e.t - overrunT_;
+  overrunTotal_ = e.b;
+  overrunT_ = e.t;
+  const auto n = static_cast<long long>(std::llround(since));
+  QString text = span <= 1.5 ? tr("%1 overrun(s) in the last second").arg(n)
+                             : tr("%1 overrun(s) in the last %2 s").arg(n).arg(span, 0, 'f', 0);
+  text += tr(" (%1 in total)").arg(static_cast<long long>(std::llround(e.b)));
+  Q_EMIT logLineKeyed(e.t, 1, QStringLiteral("overrun"), text);
 }
 
 void RunController::drainFrames() {
@@ -364,10 +467,12 @@ void RunController::drainFrames() {
 }
 
 void RunController::poll() {
+  pollConnect();
   drainFrames();
   const core::LoopState before = status_.state;
   const bool latchedBefore = status_.latched;
   if (loop_) status_ = loop_->status();
+  if (status_.state != core::LoopState::Idle) startPosted_ = false;
   drainEvents();
   finishIfDone();
   if (status_.state != before || status_.latched != latchedBefore) Q_EMIT statusChanged();

@@ -15,12 +15,24 @@
 // fault; only reset() (after the safe state) re-arms. disconnectDevice() quits asynchronously
 // (the loop performs the controlled stop first; the window never blocks on it).
 //
+// One Start, one run: every run has its own recording (run directory, meta summary) and starts
+// at run time 0. A run ends Finished (recorded "completed", or "failed" when a check failed),
+// Aborted (Abort, or leaving it for a rig switch / device change / window close: "aborted", the
+// cause in the log and the summary), or STOPped (latched; recorded "aborted" when the fault is
+// reset — the re-armed loop is not that run any more, and the next Start arms a fresh one).
+// Edits made between runs are logged like edits during a run. Values the user tuned are kept
+// per rig for the session: switching to another rig and back restores them.
+//
 // Thread: GUI thread only.
 
 #include <cstddef>
+#include <map>
 #include <memory>
+#include <future>
 #include <string>
+#include <vector>
 
+#include <QElapsedTimer>
 #include <QObject>
 #include <QString>
 #include <QTimer>
@@ -74,11 +86,28 @@ class RunController : public QObject {
 
   /// Parses a sequence file for this rig and applies its top-level "set" values to the
   /// parameters; re-arms when connected and not running. Returns the error (file:line:col) or "".
-  QString loadSequence(const QString& path);
+  /// `keepTuned` (the rig's default preset opened with the rig): values the user tuned for this
+  /// rig earlier in the session win over the sequence's "set" (and the log says so); otherwise
+  /// the sequence's values win and replace those tuned values.
+  QString loadSequence(const QString& path, bool keepTuned = false);
   const core::Sequence* sequence() const { return sequence_.get(); }
 
   /// Arms the rig on `url` ("sim", "tcp://...", "serial://..."). Returns the error or "".
   QString connectDevice(const QString& url);
+  /// The same without blocking the window (run_connect.cpp): the device's link is opened on a
+  /// worker thread — a TCP or serial handshake retries for up to its connect timeout (3 s by
+  /// default). stateName() reads "Connecting" until connectFinished() says how it went.
+  /// Returns "" when the attempt started.
+  QString beginConnect(const QString& url);
+  bool connecting() const { return static_cast<bool>(pending_); }
+  /// Seconds since the pending attempt started (0 when none).
+  double connectElapsed() const;
+  /// What the pending (or last) attempt tries, for the user: "TCP connection to 127.0.0.1:5555,
+  /// then the ecp750 handshake".
+  QString connectTarget() const { return connectTarget_; }
+  /// Gives the pending attempt up: connectFinished("cancelled"), back to not connected. The
+  /// worker ends on its own (at its connect timeout at the latest); its result is discarded.
+  void cancelConnect();
   /// Quits the loop (controlled stop first when moving) and closes the device, asynchronously.
   void disconnectDevice();
   bool connected() const { return static_cast<bool>(loop_) || static_cast<bool>(session_); }
@@ -89,9 +118,26 @@ class RunController : public QObject {
   QString pause(bool paused);
   QString step();
   QString abort();
-  /// Software STOP. Always accepted while a loop exists.
+  /// Software STOP, the same for the button and the key in every state: while a run moves,
+  /// is paused, stops or is latched it is sent to the loop (a second STOP while Stopping
+  /// escalates in the core). With nothing moving (Idle, ended, not connected) nothing is latched
+  /// and the log says so. Returns "" when sent, else why not.
   QString stop();
+  /// Re-arm after a latched fault (the core refuses it before the safe state). Once accepted the
+  /// STOPped run is closed ("aborted") and the next Start arms a fresh run.
   QString reset();
+  /// A started run that has not ended: Running, Paused, Stopping (moving or about to), or a
+  /// Start just sent. Leaving it needs the user's yes (RunGuard).
+  bool runLive() const;
+  /// Ends the live run because of `cause` ("rig switch to gyrobike"): logged as "run aborted:
+  /// <cause>", recorded "aborted" with the cause. The caller then tears the loop down (setRig,
+  /// connectDevice, closing) or waits for it to end.
+  void abortFor(const QString& cause);
+  /// How the current or last run was interrupted: "stopped" (STOP), "aborted" (Abort or
+  /// abortFor), "" when it was not.
+  QString interruption() const { return interruption_; }
+  /// Why the last run ended early ("STOP", "Abort pressed", "rig switch to gyrobike"), or "".
+  QString endCause() const { return endCause_; }
   /// Live edit: validated by the loop, applied at the next tick. Updates the GUI registry on
   /// success. Without a loop it only validates and sets the registry (used at the next arm).
   QString requestParameter(std::size_t index, double value);
@@ -114,6 +160,9 @@ class RunController : public QObject {
   const core::ControlSession* session() const { return session_.get(); }
   bool runEnded() const { return ended_; }
 
+  /// Values the user tuned for `rig` this session (name -> value), restored when it is opened.
+  std::map<std::string, double> tunedValues(const QString& rig) const;
+
   /// Drains telemetry and events now (the frame timer calls this; tests may call it).
   void poll();
   QTimer* frameTimer() { return &timer_; }
@@ -128,20 +177,54 @@ class RunController : public QObject {
   /// The loop state, fault or connection changed.
   void statusChanged();
   void logLine(double t, int level, const QString& text);
+  /// A log line that replaces the newest one when that has the same `key` (the overrun report:
+  /// "37 overruns in the last second" updating in place instead of a line a second).
+  void logLineKeyed(double t, int level, const QString& key, const QString& text);
   void stepStarted(int step, int iteration);
   void stepFinished(int step, const QString& status);
   void checkResult(int check, bool pass, double value);
   /// A parameter value changed in the running loop (index into the registry).
   void parameterApplied(int index, double value);
+  /// beginConnect() ended: "" connected (armed() came first), "cancelled", or why not (naming
+  /// what was tried).
+  void connectFinished(const QString& error);
+  /// A run's recording was closed (its status is final): the runs list can refresh.
+  void runClosed(const QString& dir, const QString& status);
 
  private:
+  /// What a session is built from: copied, so that it can be built on a worker thread.
+  struct SessionSpec {
+    std::string rig;
+    std::string url;
+    std::string sequenceFile;  ///< "" none
+    core::ParameterRegistry params;
+    double rateHz = 1000.0;
+  };
+  struct PendingConnect {
+    std::future<std::unique_ptr<core::ControlSession>> result;
+    QString url;
+    QElapsedTimer clock;
+  };
+  SessionSpec sessionSpec() const;
+  /// Makes, configures and activates a session (opens the device's link). Any thread; throws.
+  static std::unique_ptr<core::ControlSession> buildSession(const SessionSpec& spec);
+  /// Builds the loop around an activated session and starts its thread (GUI thread); throws.
+  void installSession(std::unique_ptr<core::ControlSession> session);
+  void pollConnect();
+  /// The bookkeeping of a fresh armed loop (state, log line, armed()); returns "".
+  QString afterArm();
+  void reapAbandoned();
   QString arm();
   void teardown();
   void drainEvents();
+  void reportOverrun(const core::Event& e);
   void drainFrames();
   void finishIfDone();
-  void finishRecording();
+  /// Closes the recording: `status` "" derives it from the loop's end (completed / failed /
+  /// aborted); run_recording.cpp.
+  void finishRecording(const std::string& status = {});
   QString startRecording();
+  void logEdit(std::size_t index, double before, double value, const QString& refused);
 
   QString rig_;
   QString url_ = QStringLiteral("sim");
@@ -166,6 +249,17 @@ class RunController : public QObject {
   QString faultText_;
   bool ended_ = false;
   bool quitting_ = false;
+  bool startPosted_ = false;   // Start sent, the loop's status not yet showing it
+  bool rearmPending_ = false;  // the STOPped run was closed at Reset: the next Start arms afresh
+  bool abortPosted_ = false;   // this run's end was asked for (Abort / abortFor)
+  double overrunT_ = -1.0;      // run time and total of the previous overrun report
+  double overrunTotal_ = -1.0;
+  QString interruption_;
+  QString endCause_;
+  std::map<QString, std::map<std::string, double>> tuned_;  // rig -> user's values this session
+  std::unique_ptr<PendingConnect> pending_;
+  std::vector<std::unique_ptr<PendingConnect>> abandoned_;  // cancelled, worker still running
+  QString connectTarget_;
   QTimer timer_;
 };
 

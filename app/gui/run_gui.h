@@ -18,6 +18,12 @@ struct GuiOptions {
   std::string runsDir;         ///< where runs are recorded; empty: core::defaultRunsDir()
 };
 
+/// Application attributes set before the QApplication exists: high-DPI scaling
+/// (AA_EnableHighDpiScaling: a 192 dpi screen gets device pixel ratio 2 and the layout in
+/// logical pixels) and high-DPI pixmaps (AA_UseHighDpiPixmaps). runGui() calls it; a test that
+/// makes its own QApplication calls it first too.
+void setApplicationAttributes();
+
 /// Opens the main window and runs the Qt event loop; returns the exit status (0 normal, 2 when
 /// the rig or device given cannot be opened and the window could not start).
 int runGui(int argc, char** argv, const GuiOptions& options);

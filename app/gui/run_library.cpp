@@ -5,6 +5,8 @@
 #include "core/recorder/run_export.h"
 #include "core/recorder/run_store.h"
 
+#include <QObject>
+
 namespace cmg::app {
 
 QVector<widgets::RunRow> listRunRows(const QString& dir) {
@@ -21,6 +23,25 @@ QVector<widgets::RunRow> listRunRows(const QString& dir) {
       r.start = QString::fromStdString(d.value("start", ""));
       r.duration_s = d.value("duration_s", 0.0);
       r.frames = run.frames;
+      // The acceptance checks as the summary recorded them when the run closed.
+      const auto summary = run.meta.find("summary");
+      if (run.status == "aborted" || run.status == "interrupted") {
+        r.checks = QObject::tr("not judged");  // the sequence did not reach its end
+      } else if (summary != run.meta.end() && summary->is_object() && summary->contains("checks") &&
+          (*summary)["checks"].is_array() && !(*summary)["checks"].empty()) {
+        int pass = 0, total = 0;
+        QString firstFail;
+        for (const auto& c : (*summary)["checks"]) {
+          ++total;
+          if (c.value("pass", false)) ++pass;
+          else if (firstFail.isEmpty()) firstFail = QString::fromStdString(c.value("name", std::string("?")));
+        }
+        r.checksFailed = pass < total;
+        r.checks = pass == total ? QObject::tr("%1/%2 pass").arg(pass).arg(total)
+                                 : QObject::tr("FAIL %1/%2: %3").arg(pass).arg(total).arg(firstFail);
+      } else {
+        r.checks = run.status == "running" ? QObject::tr("…") : QObject::tr("—");
+      }
       rows.prepend(r);  // newest first
     }
   } catch (const std::exception&) {
