@@ -12,3 +12,10 @@ if(TARGET cmg_gui)
   add_executable(bench_widgets_loop_jitter loop_jitter_bench.cpp)
   target_link_libraries(bench_widgets_loop_jitter PRIVATE cmg_gui Qt5::Test benchmark::benchmark)
 endif()
+
+# GUI CPU per plot tab, idle and live (a Markdown table for docs/performance/widgets.md; needs a
+# display: xvfb-run -a -s "-screen 0 1920x1200x24").
+if(TARGET cmg_gui)
+  add_executable(bench_widgets_gui_cpu gui_cpu_bench.cpp)
+  target_link_libraries(bench_widgets_gui_cpu PRIVATE cmg_gui Qt5::Test)
+endif()
