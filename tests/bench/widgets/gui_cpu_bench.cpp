@@ -1,8 +1,9 @@
 // CPU cost of the GUI per plot tab, idle and live: the full MainWindow on the simulated rig,
 // each tab made current in turn and the process's CPU time measured over a few seconds of
-// event loop, (1) idle — armed, never started, no new telemetry — and (2) live — a run
-// started in real time at 1 kHz. Prints one Markdown table row per (rig, tab):
-//   | rig | tab | idle process % | idle GUI thread % | live process % | live GUI thread % |
+// event loop, (1) armed — never started, no telemetry yet — (2) live — a run (a 10-minute
+// hold) in real time at 1 kHz — and (3) ended — the run aborted, its data on the plots, no new
+// data (the idle case a user sees after every run). One Markdown table row per (rig, tab):
+//   | rig | tab | armed process % / GUI thread % | live ... | ended ... |
 // "process" is all threads (the control thread included, live); "GUI thread" is the Qt main
 // thread alone (the plots' cost). 100 % = one core.
 //
@@ -16,6 +17,7 @@
 #include <QApplication>
 #include <QDir>
 #include <QElapsedTimer>
+#include <QFile>
 #include <QTabWidget>
 #include <QTest>
 
@@ -60,8 +62,8 @@ int main(int argc, char** argv) {
   if (qEnvironmentVariableIsSet("CMGLAB_CPU_RIGS")) rigs = qEnvironmentVariable("CMGLAB_CPU_RIGS").split(',');
   else
     for (const auto& r : cmg::core::rigNames()) rigs << QString::fromStdString(r);
-  std::printf("| rig | tab | idle process %% | idle GUI thread %% | live process %% | live GUI thread %% |\n");
-  std::printf("|---|---|---|---|---|---|\n");
+  std::printf("| rig | tab | armed: process / GUI thread %% | live: process / GUI thread %% | ended: process / GUI thread %% |\n");
+  std::printf("|---|---|---|---|---|\n");
   for (const QString& rig : rigs) {
     cmg::app::GuiOptions options;
     options.rig = rig.toStdString();
@@ -75,8 +77,24 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "no display (run under xvfb-run -a)\n");
       return 1;
     }
+    // Live = a 10-minute hold (balance on the gyrobike), so that every tab is measured while
+    // telemetry flows.
+    const QString seq = QDir::tempPath() + "/cmglab-cpu-bench-" + rig + ".json";
+    {
+      QFile f(seq);
+      if (!f.open(QIODevice::WriteOnly)) return 1;
+      f.write(QStringLiteral(R"({ "name": "cpu bench hold", "rig": "%1",
+        "steps": [ { "name": "hold", "mode": "%2", "duration": 600 } ] })")
+                  .arg(rig, rig == "gyrobike" ? "balance" : "hold")
+                  .toUtf8());
+    }
+    const QString seqError = window.openSequence(seq);
+    if (!seqError.isEmpty()) {
+      std::fprintf(stderr, "%s: %s\n", qPrintable(rig), qPrintable(seqError));
+      return 1;
+    }
     QTabWidget* tabs = window.plots()->tabs();
-    QVector<Cpu> idle(tabs->count()), live(tabs->count());
+    QVector<Cpu> idle(tabs->count()), live(tabs->count()), ended(tabs->count());
     for (int i = 0; i < tabs->count(); ++i) {
       tabs->setCurrentIndex(i);
       idle[i] = measure(seconds);
@@ -93,10 +111,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: state after the live measurements: %s\n", qPrintable(rig),
                  qPrintable(window.run()->stateName()));
     window.run()->abort();
-    QTest::qWait(300);
+    QElapsedTimer wait;
+    wait.start();
+    while (!window.run()->runEnded() && wait.elapsed() < 20000) QTest::qWait(50);
+    for (int i = 0; i < tabs->count(); ++i) {
+      tabs->setCurrentIndex(i);
+      ended[i] = measure(seconds);
+    }
     for (int i = 0; i < tabs->count(); ++i)
-      std::printf("| %s | %s | %.1f | %.1f | %.1f | %.1f |\n", qPrintable(rig), qPrintable(tabs->tabText(i)),
-                  idle[i].process, idle[i].thread, live[i].process, live[i].thread);
+      std::printf("| %s | %s | %.1f / %.1f | %.1f / %.1f | %.1f / %.1f |\n", qPrintable(rig),
+                  qPrintable(tabs->tabText(i).replace("&&", "&")), idle[i].process, idle[i].thread,
+                  live[i].process, live[i].thread, ended[i].process, ended[i].thread);
     std::fflush(stdout);
   }
   return 0;
