@@ -48,6 +48,12 @@ static int same_text(const uint8_t* bytes, const char* text, size_t n) {
   return 1;
 }
 
+/* a earlier than b on the wrapping 32-bit clock (without the implementation-defined conversion
+ * of a large unsigned difference to a signed type) */
+static int is_before(uint32_t a, uint32_t b) {
+  return (uint32_t)(a - b) > 0x7FFFFFFFu;
+}
+
 static uint32_t device_time(const cmgfw_link* link) {
   return link->now_us - link->epoch_us;
 }
@@ -274,9 +280,10 @@ void cmgfw_poll(cmgfw_link* link, uint32_t now_us) {
     idle_heartbeat(link);
     return;
   }
-  if ((int32_t)(now_us - link->next_due_us) < 0) return;
+  if (is_before(now_us, link->next_due_us)) return;
   link->next_due_us += link->period_us;
-  if ((int32_t)(now_us - link->next_due_us) > (int32_t)FAR_BEHIND_US)
+  if (!is_before(now_us, link->next_due_us) &&
+      (uint32_t)(now_us - link->next_due_us) > FAR_BEHIND_US)
     link->next_due_us = now_us + link->period_us;
   link->payload[0] = cmgfw_link_status(link);
   link->config.sample(link->config.user, link->payload + 1);
