@@ -8,25 +8,31 @@
 // the negotiated period), a short sequence (every step runs, the link is clean, commands and
 // telemetry flow), an outage (the firmware watchdog trips inside the outage, the motors are off,
 // the run ends faulted), a foreign schema hash (refused at hello, exit 2) and corrupted frames
-// (counted by the host, the run still completes).
+// (counted by the host, the run still completes); over TCP also bytes corrupted on their way to
+// the device (counted by the device, the run still completes).
 //
 // Both programs take the same options and print "listening on URL", then on SIGTERM one JSON line
 // {"firmware"|"emulator": {...}} with the same counter names. Processes are bounded by deadlines
 // and killed on timeout; TCP binds 127.0.0.1 on an ephemeral port.
 #include <gtest/gtest.h>
 
+#include <arpa/inet.h>
 #include <fcntl.h>
+#include <netinet/in.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <ostream>
+#include <random>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -217,6 +223,94 @@ RunResult runCmglab(const Case& c, const std::string& device, const std::string&
   return r;
 }
 
+/// A TCP proxy between the host and a device program that changes bytes of the host -> device
+/// direction (line noise the device must count and survive). Runs on its own thread.
+class CorruptingProxy {
+ public:
+  CorruptingProxy(std::uint16_t devicePort, double probability, std::uint64_t seed)
+      : devicePort_(devicePort), probability_(probability), rng_(seed) {
+    listen_ = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    socklen_t len = sizeof a;
+    if (::bind(listen_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+        ::listen(listen_, 4) != 0)
+      return;
+    ::getsockname(listen_, reinterpret_cast<sockaddr*>(&a), &len);
+    port_ = ntohs(a.sin_port);
+    thread_ = std::thread([this] { run(); });
+  }
+  ~CorruptingProxy() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+    ::close(listen_);
+  }
+  std::uint16_t port() const { return port_; }
+  long corrupted() const { return corrupted_; }
+
+ private:
+  static int connectTo(std::uint16_t port) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = htons(port);
+    if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+      ::close(fd);
+      return -1;
+    }
+    return fd;
+  }
+  /// Relays one host connection until either side closes (the host reconnects through us).
+  void relay(int host, int device) {
+    char buf[4096];
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    std::uniform_int_distribution<int> delta(1, 255);
+    while (!stop_) {
+      pollfd p[2] = {{host, POLLIN, 0}, {device, POLLIN, 0}};
+      if (::poll(p, 2, 20) <= 0) continue;
+      for (int i = 0; i < 2; ++i) {
+        if (!(p[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+        const ssize_t n = ::read(p[i].fd, buf, sizeof buf);
+        if (n <= 0) return;
+        if (i == 0)
+          for (ssize_t k = 0; k < n; ++k)
+            if (u01(rng_) < probability_) {
+              buf[k] = static_cast<char>(buf[k] + delta(rng_));
+              ++corrupted_;
+            }
+        for (ssize_t off = 0; off < n;) {
+          const ssize_t w = ::write(p[1 - i].fd, buf + off, static_cast<std::size_t>(n - off));
+          if (w <= 0) return;
+          off += w;
+        }
+      }
+    }
+  }
+  void run() {
+    while (!stop_) {
+      pollfd p{listen_, POLLIN, 0};
+      if (::poll(&p, 1, 20) <= 0) continue;
+      const int host = ::accept(listen_, nullptr, nullptr);
+      if (host < 0) continue;
+      const int device = connectTo(devicePort_);
+      if (device >= 0) relay(host, device);
+      ::close(host);
+      if (device >= 0) ::close(device);
+    }
+  }
+
+  std::uint16_t devicePort_;
+  double probability_;
+  std::mt19937_64 rng_;
+  int listen_ = -1;
+  std::uint16_t port_ = 0;
+  std::thread thread_;
+  std::atomic<bool> stop_{false};
+  std::atomic<long> corrupted_{0};
+};
+
 std::string tagOf(const Case& c, const char* check) {
   return std::string(check) + "-" + c.program + "-" + c.rig + "-" + c.transport;
 }
@@ -333,6 +427,35 @@ TEST_P(DeviceConformance, CorruptedFramesAreCountedByTheHostAndTheRunStillComple
   EXPECT_GT(link.value("sequence_gaps", 0), 0) << link.dump();
 }
 
+// Host -> device noise needs a byte stream to tamper with: TCP only (through CorruptingProxy).
+class DeviceConformanceTcp : public ::testing::TestWithParam<Case> {};
+
+TEST_P(DeviceConformanceTcp, CorruptedBytesFromTheHostAreCountedByTheDeviceAndTheRunCompletes) {
+  const Case c = GetParam();
+  // A 1 s firmware watchdog: the check is that noise does not starve the device of commands, not
+  // that the host's loop never stalls for 100 ms on a loaded machine (it can, at the start of a
+  // run: 99 consecutive overruns were seen at t = 0).
+  DeviceProgram device(c, {"--watchdog", "1000"}, tagOf(c, "rxnoise"));
+  ASSERT_EQ(device.url.rfind("tcp://127.0.0.1:", 0), 0u) << device.stdoutText << slurp(device.log);
+  const auto port = static_cast<std::uint16_t>(std::stoi(device.url.substr(16)));
+  // 1 byte in 2000: a few percent of the small host frames, far from starving the watchdog.
+  CorruptingProxy proxy(port, 0.0005, 11);
+  ASSERT_NE(proxy.port(), 0);
+  const auto r =
+      runCmglab(c, "tcp://127.0.0.1:" + std::to_string(proxy.port()) + "?watchdog_ms=300",
+                tagOf(c, "rxnoise"));
+  const Json counters = device.finish();
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(r.summary.value("status", ""), "completed") << r.summary.dump(1);
+  const long rejected = counters.value("rx_crc_errors", 0L) + counters.value("rx_resyncs", 0L);
+  EXPECT_GT(proxy.corrupted(), 0);
+  EXPECT_GT(rejected, 0) << counters.dump();
+  // Each changed byte rejects at most the two blocks it touches.
+  EXPECT_LE(rejected, 2 * proxy.corrupted()) << counters.dump();
+  EXPECT_GT(counters.value("commands_received", 0), 0) << counters.dump();
+  EXPECT_EQ(counters.value("watchdog_trips", -1), 0) << counters.dump();
+}
+
 std::vector<Case> allCases() {
   std::vector<Case> cases;
   for (const char* program : {"firmware", "emulator"})
@@ -342,5 +465,14 @@ std::vector<Case> allCases() {
 }
 
 INSTANTIATE_TEST_SUITE_P(Programs, DeviceConformance, ::testing::ValuesIn(allCases()), caseName);
+
+std::vector<Case> tcpCases() {
+  std::vector<Case> cases;
+  for (const Case& c : allCases())
+    if (std::string(c.transport) == "tcp") cases.push_back(c);
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(Programs, DeviceConformanceTcp, ::testing::ValuesIn(tcpCases()), caseName);
 
 }  // namespace
