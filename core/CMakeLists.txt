@@ -2,6 +2,7 @@
 # Lockfree), nlohmann-json. No Qt, no Asio (checked by tests/unit/core/architecture_test).
 add_library(cmg_core STATIC
   common/json_locator.cpp
+  common/json_limits.cpp
   common/resource_paths.cpp
   params/parameter_registry.cpp
   signals/signal_layout.cpp

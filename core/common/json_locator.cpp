@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "core/common/errors.h"
+#include "core/common/json_limits.h"
 
 namespace cmg::core {
 namespace {
@@ -155,26 +156,10 @@ TextPosition JsonLocator::positionOfOffset(const std::string& text, std::size_t 
 }
 
 nlohmann::json readJsonFile(const std::string& path, std::string* textOut) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot read file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
-  try {
-    nlohmann::json j = nlohmann::json::parse(text);
-    if (textOut) *textOut = text;
-    return j;
-  } catch (const nlohmann::json::parse_error& e) {
-    // e.byte is 1-based and points just past the offending character.
-    const std::size_t offset = e.byte > 0 ? e.byte - 1 : 0;
-    const TextPosition pos = JsonLocator::positionOfOffset(text, offset);
-    std::string what = e.what();
-    // Strip nlohmann's "[json.exception.parse_error.101] parse error at line 1, column 2: ".
-    const auto colon = what.find(": ");
-    if (colon != std::string::npos) what = what.substr(colon + 2);
-    throw InputError(path + ":" + std::to_string(pos.line) + ":" + std::to_string(pos.column) +
-                     ": malformed JSON: " + what);
-  }
+  std::string text = readTextFileLimited(path, kMaxJsonFileBytes);
+  nlohmann::json j = parseJsonText(text, path);
+  if (textOut) *textOut = std::move(text);
+  return j;
 }
 
 }  // namespace cmg::core

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/common/errors.h"
+#include "core/common/json_limits.h"
 #include "core/common/json_locator.h"
 
 namespace cmg::core {
@@ -263,6 +264,16 @@ void ParameterRegistry::resetToDefaults() {
 ParameterRegistry ParameterRegistry::fromRigFile(const std::string& path) {
   std::string text;
   const nlohmann::json root = readJsonFile(path, &text);
+  return fromRigJson(root, text, path);
+}
+
+ParameterRegistry ParameterRegistry::fromRigText(const std::string& text, const std::string& path) {
+  return fromRigJson(parseJsonText(text, path), text, path);
+}
+
+ParameterRegistry ParameterRegistry::fromRigJson(const nlohmann::json& root,
+                                                 const std::string& text,
+                                                 const std::string& path) {
   const JsonLocator where(text);
   auto fail = [&](const std::string& pointer, const std::string& msg) -> InputError {
     return InputError(where.where(path, pointer) + ": " + msg);
@@ -272,7 +283,11 @@ ParameterRegistry ParameterRegistry::fromRigFile(const std::string& path) {
   reg.sourceFile_ = path;
   if (!root.contains("rig") || !root["rig"].is_string()) throw fail("", "missing string field 'rig'");
   reg.rigName_ = root["rig"].get<std::string>();
-  reg.title_ = root.value("title", reg.rigName_);
+  reg.title_ = reg.rigName_;
+  if (root.contains("title")) {
+    if (!root["title"].is_string()) throw fail("/title", "field 'title' must be a string");
+    reg.title_ = root["title"].get<std::string>();
+  }
   if (!root.contains("parameters") || !root["parameters"].is_array()) {
     throw fail("", "missing array field 'parameters'");
   }
@@ -284,7 +299,25 @@ ParameterRegistry ParameterRegistry::fromRigFile(const std::string& path) {
     ParamSpec s;
     if (!p.contains("name") || !p["name"].is_string()) throw fail(ptr, "missing string field 'name'");
     s.name = p["name"].get<std::string>();
-    const std::string type = p.value("type", std::string("number"));
+    // Optional fields of the wrong JSON type are refused by name (nlohmann's value() would
+    // throw its own type_error, which names neither the file nor the field).
+    auto stringField = [&](const char* field, const std::string& fallback) {
+      if (!p.contains(field)) return fallback;
+      if (!p[field].is_string()) {
+        throw fail(ptr + "/" + field, "parameter " + s.name + ": field '" + field + "' value " +
+                                          p[field].dump() + " is not a string");
+      }
+      return p[field].get<std::string>();
+    };
+    auto boolField = [&](const char* field, bool fallback) {
+      if (!p.contains(field)) return fallback;
+      if (!p[field].is_boolean()) {
+        throw fail(ptr + "/" + field, "parameter " + s.name + ": field '" + field + "' value " +
+                                          p[field].dump() + " is not true or false");
+      }
+      return p[field].get<bool>();
+    };
+    const std::string type = stringField("type", "number");
     if (type == "number") {
       s.type = ParamType::Number;
     } else if (type == "integer") {
@@ -307,15 +340,21 @@ ParameterRegistry ParameterRegistry::fromRigFile(const std::string& path) {
     };
     s.min = numberField("min", s.min);
     s.max = numberField("max", s.max);
-    s.unit = p.value("unit", std::string());
-    s.description = p.value("description", std::string());
-    s.assumed = p.value("assumed", false);
-    s.live = p.value("live", true);
+    s.unit = stringField("unit", "");
+    s.description = stringField("description", "");
+    s.assumed = boolField("assumed", false);
+    s.live = boolField("live", true);
     if (s.type == ParamType::Enum) {
       if (!p.contains("choices") || !p["choices"].is_array() || p["choices"].empty()) {
         throw fail(ptr, "parameter " + s.name + ": an enum needs a non-empty 'choices' array");
       }
-      for (const auto& c : p["choices"]) s.choices.push_back(c.get<std::string>());
+      for (const auto& c : p["choices"]) {
+        if (!c.is_string()) {
+          throw fail(ptr + "/choices", "parameter " + s.name + ": choice " + c.dump() +
+                                           " is not a string");
+        }
+        s.choices.push_back(c.get<std::string>());
+      }
     }
     if (!p.contains("default")) throw fail(ptr, "parameter " + s.name + ": missing field 'default'");
     // Parse the default through the same path as any other value, with a temporary spec.

@@ -56,6 +56,10 @@ class ParameterRegistry {
   /// Loads a rig file. Throws InputError naming file:line:column, field and value.
   static ParameterRegistry fromRigFile(const std::string& path);
 
+  /// The same from the text of a rig file; `path` names it in messages (the fuzz target and
+  /// tests use it). Throws only InputError, whatever the text.
+  static ParameterRegistry fromRigText(const std::string& text, const std::string& path);
+
   /// Adds a parameter; throws InputError on a duplicate name, bad range or out-of-range default.
   std::size_t add(ParamSpec spec);
 
@@ -106,6 +110,9 @@ class ParameterRegistry {
   const std::string& sourceFile() const { return sourceFile_; }
 
  private:
+  static ParameterRegistry fromRigJson(const nlohmann::json& root, const std::string& text,
+                                       const std::string& path);
+
   std::vector<ParamSpec> specs_;
   std::vector<double> values_;
   std::string rigName_;

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/common/errors.h"
+#include "core/common/json_limits.h"
 
 namespace cmg::core {
 namespace {
@@ -45,18 +46,21 @@ class Parser {
     if (!root.contains("steps")) fail("", "missing field 'steps'");
     const auto& steps = root["steps"];
     if (!steps.is_array() || steps.empty()) fail("/steps", "'steps' must be a non-empty array");
+    limitCount(steps.size(), kMaxSequenceSteps, "/steps", "steps");
     for (std::size_t i = 0; i < steps.size(); ++i) {
       const std::string p = "/steps/" + std::to_string(i);
       requireObject(steps[i], p, "a step");
       if (steps[i].contains("repeat")) {
         parseRepeat(steps[i]["repeat"], p + "/repeat", seq);
       } else {
+        limitCount(seq.steps.size() + 1, kMaxSequenceSteps, p, "steps in the sequence so far");
         seq.steps.push_back(parseStep(steps[i], p, -1));
       }
     }
     if (root.contains("checks")) {
       const auto& checks = root["checks"];
       if (!checks.is_array()) fail("/checks", "'checks' must be an array");
+      limitCount(checks.size(), kMaxSequenceChecks, "/checks", "checks");
       for (std::size_t i = 0; i < checks.size(); ++i) {
         seq.checks.push_back(parseCheck(checks[i], "/checks/" + std::to_string(i)));
       }
@@ -70,6 +74,21 @@ class Parser {
   }
   TextPosition pos(const std::string& pointer) const { return locator_.find(pointer); }
 
+  // The size limits (docs/sequences.md, "Limits") keep the cost of any accepted file a small
+  // multiple of its simulated time: checks and conditions are evaluated every tick.
+  void limitCount(std::size_t n, std::size_t max, const std::string& p, const char* what) const {
+    if (n > max) {
+      fail(p, std::to_string(n) + " " + what + ", more than the limit of " + std::to_string(max));
+    }
+  }
+  void limitLength(const std::string& value, const std::string& p, const char* key) const {
+    if (value.size() > kMaxSequenceStringLength) {
+      fail(p, std::string("field '") + key + "' is " + std::to_string(value.size()) +
+                  " characters long, more than the limit of " +
+                  std::to_string(kMaxSequenceStringLength));
+    }
+  }
+
   void requireObject(const nlohmann::json& j, const std::string& p, const char* what) const {
     if (!j.is_object()) fail(p, std::string(what) + " must be a JSON object, not " + j.dump());
   }
@@ -78,14 +97,18 @@ class Parser {
     if (!j[key].is_string()) {
       fail(p + "/" + key, std::string("field '") + key + "' must be a string, not " + j[key].dump());
     }
-    return j[key].get<std::string>();
+    std::string value = j[key].get<std::string>();
+    limitLength(value, p + "/" + key, key);
+    return value;
   }
   std::string optionalString(const nlohmann::json& j, const std::string& p, const char* key) const {
     if (!j.contains(key)) return {};
     if (!j[key].is_string()) {
       fail(p + "/" + key, std::string("field '") + key + "' must be a string, not " + j[key].dump());
     }
-    return j[key].get<std::string>();
+    std::string value = j[key].get<std::string>();
+    limitLength(value, p + "/" + key, key);
+    return value;
   }
   double number(const nlohmann::json& j, const std::string& p, const std::string& key) const {
     if (!j.is_number()) {
@@ -104,6 +127,7 @@ class Parser {
   std::vector<NamedValue> namedNumbers(const nlohmann::json& j, const std::string& p,
                                        bool numbersOnly) const {
     if (!j.is_object()) fail(p, "must be an object of name: value");
+    limitCount(j.size(), kMaxSequenceNamedValues, p, "entries");
     std::vector<NamedValue> out;
     for (auto it = j.begin(); it != j.end(); ++it) {
       const std::string vp = p + "/" + it.key();
@@ -162,6 +186,7 @@ class Parser {
       return out;
     }
     if (!arr.is_array()) fail(ap, std::string("field '") + key + "' must be an array of conditions");
+    limitCount(arr.size(), kMaxSequenceConditions, ap, "conditions");
     for (std::size_t i = 0; i < arr.size(); ++i) {
       out.push_back(parseCondition(arr[i], ap + "/" + std::to_string(i)));
     }
@@ -229,6 +254,8 @@ class Parser {
     const int blockIndex = static_cast<int>(seq.blocks.size());
     r.firstStep = seq.steps.size();
     const auto& steps = j["steps"];
+    limitCount(seq.steps.size() + steps.size(), kMaxSequenceSteps, p + "/steps",
+               "steps in the sequence so far");
     for (std::size_t i = 0; i < steps.size(); ++i) {
       const std::string sp = p + "/steps/" + std::to_string(i);
       requireObject(steps[i], sp, "a step");
@@ -316,27 +343,17 @@ std::size_t Sequence::maxStepExecutions() const {
 }
 
 Sequence parseSequenceText(const std::string& text, const std::string& name) {
-  nlohmann::json root;
-  try {
-    root = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    const std::size_t offset = e.byte > 0 ? e.byte - 1 : 0;
-    const TextPosition p = JsonLocator::positionOfOffset(text, offset);
-    std::string what = e.what();
-    const auto colon = what.find(": ");
-    if (colon != std::string::npos) what = what.substr(colon + 2);
-    throw InputError(name + ":" + std::to_string(p.line) + ":" + std::to_string(p.column) +
-                     ": malformed JSON: " + what);
+  if (text.size() > kMaxSequenceFileBytes) {
+    throw InputError(name + ": sequence file is " + std::to_string(text.size()) +
+                     " bytes, larger than the limit of " + std::to_string(kMaxSequenceFileBytes) +
+                     " bytes");
   }
+  const nlohmann::json root = parseJsonText(text, name);
   return Parser(text, name).parse(root);
 }
 
 Sequence parseSequenceFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot read sequence file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parseSequenceText(buffer.str(), path);
+  return parseSequenceText(readTextFileLimited(path, kMaxSequenceFileBytes, "sequence file"), path);
 }
 
 namespace {

@@ -99,6 +99,16 @@ struct CheckSpec {
 
 const char* toString(CheckStat stat);
 
+/// Size limits of a sequence file (docs/sequences.md, "Limits"): a file beyond them is refused
+/// with exit 2 before anything runs. Chosen so that no accepted file costs more than a small
+/// fraction of its simulated time per tick: checks and conditions are evaluated every tick.
+inline constexpr std::size_t kMaxSequenceFileBytes = 1024u * 1024u;
+inline constexpr std::size_t kMaxSequenceSteps = 1000;       ///< step entries, repeat bodies included
+inline constexpr std::size_t kMaxSequenceChecks = 256;
+inline constexpr std::size_t kMaxSequenceConditions = 64;    ///< per exit/limits/until list
+inline constexpr std::size_t kMaxSequenceNamedValues = 512;  ///< per initial/set/setpoints object
+inline constexpr std::size_t kMaxSequenceStringLength = 4096;
+
 struct Sequence {
   std::string file;
   std::string name;

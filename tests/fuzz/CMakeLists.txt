@@ -19,6 +19,7 @@ else()
 endif()
 
 find_package(nlohmann_json 3.10 REQUIRED)  # wire_schema.cpp includes core/common/errors.h only
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # the sequence parser's headers include the rig seam
 set(fuzz_protocol_sources
   ${CMGLAB_ROOT}/devices/protocol/crc32c.cpp
   ${CMGLAB_ROOT}/devices/protocol/cobs.cpp
@@ -28,7 +29,29 @@ set(fuzz_protocol_sources
   ${CMGLAB_ROOT}/devices/protocol/wire_schema.cpp
   ${CMGLAB_ROOT}/devices/protocol/rig_schemas.cpp)
 
+# The JSON inputs (sequence files, rig files): the parsers and what they link, nothing more.
+set(fuzz_json_sources
+  ${CMGLAB_ROOT}/core/common/json_limits.cpp
+  ${CMGLAB_ROOT}/core/common/json_locator.cpp
+  ${CMGLAB_ROOT}/core/params/parameter_registry.cpp
+  ${CMGLAB_ROOT}/core/signals/signal_layout.cpp
+  ${CMGLAB_ROOT}/core/sequence/sequence.cpp)
+function(cmglab_fuzz_json_target name kind)
+  add_executable(${name} ${ARGN} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_json_inputs.cpp ${fuzz_json_sources})
+  target_include_directories(${name} PRIVATE ${CMGLAB_ROOT})
+  target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json Eigen3::Eigen)
+  if(kind STREQUAL "rig")
+    target_compile_definitions(${name} PRIVATE CMGLAB_FUZZ_RIG_FILE)
+  endif()
+endfunction()
+
 if(CMGLAB_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  foreach(kind sequence rig)
+    cmglab_fuzz_json_target(core_fuzz_${kind}_file ${kind})
+    target_compile_options(core_fuzz_${kind}_file PRIVATE -g -O1
+                           -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
+    target_link_options(core_fuzz_${kind}_file PRIVATE -fsanitize=fuzzer,address,undefined)
+  endforeach()
   add_executable(devices_fuzz_decoder fuzz_decoder.cpp ${fuzz_protocol_sources})
   target_include_directories(devices_fuzz_decoder PRIVATE ${CMGLAB_ROOT})
   target_link_libraries(devices_fuzz_decoder PRIVATE nlohmann_json::nlohmann_json)
@@ -46,4 +69,17 @@ if(NOT cmglab_fuzz_standalone)
   add_test(NAME devices_fuzz_corpus_replay
            COMMAND devices_fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
   set_tests_properties(devices_fuzz_corpus_replay PROPERTIES LABELS unit TIMEOUT 120)
+  # The JSON parsers replay the shipped presets, rig files and the hostile cases.
+  foreach(kind sequence rig)
+    cmglab_fuzz_json_target(core_fuzz_${kind}_replay ${kind} replay_main.cpp)
+  endforeach()
+  add_test(NAME core_fuzz_sequence_corpus_replay
+           COMMAND core_fuzz_sequence_replay ${CMGLAB_ROOT}/resources/sequences/ecp750
+                   ${CMGLAB_ROOT}/resources/sequences/gyrobike
+                   ${CMGLAB_ROOT}/resources/sequences/picosat ${CMAKE_CURRENT_SOURCE_DIR}/corpus_json)
+  add_test(NAME core_fuzz_rig_file_corpus_replay
+           COMMAND core_fuzz_rig_replay ${CMGLAB_ROOT}/resources/rigs
+                   ${CMAKE_CURRENT_SOURCE_DIR}/corpus_json)
+  set_tests_properties(core_fuzz_sequence_corpus_replay core_fuzz_rig_file_corpus_replay
+                       PROPERTIES LABELS unit TIMEOUT 120)
 endif()

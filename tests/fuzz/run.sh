@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Runs the wire-protocol decoder fuzzer for SECONDS (default 20) with clang's libFuzzer,
-# AddressSanitizer and UndefinedBehaviorSanitizer, starting from tests/fuzz/corpus.
-# New interesting inputs go to build-fuzz/corpus (not the checked-in corpus); crashes to
+# Runs each fuzz target for SECONDS (default 20) with clang's libFuzzer, AddressSanitizer and
+# UndefinedBehaviorSanitizer: the wire-protocol decoder (seeds tests/fuzz/corpus), the sequence
+# parser and the rig-file parser (seeds: the shipped presets and rig files, tests/fuzz/corpus_json).
+# New interesting inputs go to build-fuzz/corpus-TARGET (not the checked-in corpora); crashes to
 # tests/fuzz/artifacts/ (git-ignored). Exit status: 0 clean, non-zero on a finding or build error.
 #
 #   tests/fuzz/run.sh 20            # CI
@@ -15,10 +16,25 @@ cxx="${CXX_FUZZ:-clang++}"
 command -v "$cxx" >/dev/null || { echo "run.sh: $cxx not found (libFuzzer needs clang)" >&2; exit 2; }
 
 cmake -S "$here" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-ninja -C "$build" -j2 devices_fuzz_decoder >/dev/null
-mkdir -p "$build/corpus" "$here/artifacts"
+targets=(devices_fuzz_decoder core_fuzz_sequence_file core_fuzz_rig_file)
+ninja -C "$build" -j2 "${targets[@]}" >/dev/null
+mkdir -p "$here/artifacts"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-"$build/devices_fuzz_decoder" -max_total_time="$seconds" -max_len=4096 -timeout=10 \
-  -artifact_prefix="$here/artifacts/" -print_final_stats=1 \
-  "$build/corpus" "$here/corpus"
+# fuzz TARGET SEED_DIR...: SECONDS of libFuzzer; new inputs go to build-fuzz/corpus-TARGET.
+fuzz() {
+  local target="$1"
+  shift
+  mkdir -p "$build/corpus-$target"
+  echo "fuzz: $target for ${seconds} s"
+  "$build/$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+    -artifact_prefix="$here/artifacts/$target-" -print_final_stats=1 \
+    "$build/corpus-$target" "$@"
+}
+status=0
+fuzz devices_fuzz_decoder -max_len=4096 "$here/corpus" || status=1
+fuzz core_fuzz_sequence_file -max_len=65536 "$root/resources/sequences/ecp750" \
+  "$root/resources/sequences/gyrobike" "$root/resources/sequences/picosat" "$here/corpus_json" \
+  || status=1
+fuzz core_fuzz_rig_file -max_len=65536 "$root/resources/rigs" "$here/corpus_json" || status=1
+exit $status

@@ -138,55 +138,52 @@ SingularClass classifySigns(const DirectionData& d, std::uint8_t signs) {
   return classifyQ(q11, q12, q22);
 }
 
-std::vector<Eigen::Vector3d> sampleDirections(const PyramidGeometry& geo, std::size_t resolution) {
-  std::vector<Eigen::Vector3d> dirs;
-  dirs.reserve(resolution + 14);
-  // Fibonacci lattice: near-uniform, no pole clustering.
-  const double golden = M_PI * (3.0 - std::sqrt(5.0));
-  for (std::size_t k = 0; k < resolution; ++k) {
+// Direction k of the sampled set, 0 <= k < resolution + 14: the Fibonacci lattice first, then
+// the six coordinate axes, then ±g_i. Computed by index so that a stream of any resolution needs
+// no table of directions.
+Eigen::Vector3d sampleDirection(const PyramidGeometry& geo, std::size_t resolution, std::size_t k) {
+  if (k < resolution) {
+    // Fibonacci lattice: near-uniform, no pole clustering.
+    const double golden = M_PI * (3.0 - std::sqrt(5.0));
     const double z = 1.0 - (2.0 * static_cast<double>(k) + 1.0) / static_cast<double>(resolution);
     const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
     const double phi = golden * static_cast<double>(k);
-    dirs.emplace_back(r * std::cos(phi), r * std::sin(phi), z);
+    return {r * std::cos(phi), r * std::sin(phi), z};
   }
-  for (int a = 0; a < 3; ++a) {
+  k -= resolution;
+  if (k < 6) {
     Eigen::Vector3d e = Eigen::Vector3d::Zero();
-    e[a] = 1.0;
-    dirs.push_back(e);
-    dirs.push_back(-e);
+    e[static_cast<int>(k / 2)] = (k % 2 == 0) ? 1.0 : -1.0;
+    return e;
   }
+  k -= 6;
   // ±g_i, turned by 1e-6 rad about an axis ⟂ g_i (the guard).
-  for (int i = 0; i < 4; ++i) {
-    for (double s : {1.0, -1.0}) {
-      const Eigen::Vector3d g = s * geo.gimbalAxis(i);
-      Eigen::Vector3d e1, e2;
-      planeBasis(g, e1, e2);
-      dirs.push_back((g + 1e-6 * e1).normalized());
-    }
-  }
-  return dirs;
+  const Eigen::Vector3d g = ((k % 2 == 0) ? 1.0 : -1.0) * geo.gimbalAxis(static_cast<int>(k / 2));
+  Eigen::Vector3d e1, e2;
+  planeBasis(g, e1, e2);
+  return (g + 1e-6 * e1).normalized();
 }
 
 }  // namespace
 
-Envelope computeEnvelope(double beta, double h, std::size_t resolution) {
+std::size_t envelopeDirectionCount(std::size_t resolution) { return resolution + 14; }
+
+EnvelopeSummary streamEnvelope(double beta, double h, std::size_t resolution,
+                               const EnvelopePointSink& sink) {
   if (!(h > 0.0) || !std::isfinite(h)) {
     throw InputError("envelope: rotor momentum h = " + std::to_string(h) + " must be > 0");
   }
   if (resolution == 0) throw InputError("envelope: resolution must be at least 1");
   if (!std::isfinite(beta)) throw InputError("envelope: skew angle is not a finite number");
   const PyramidGeometry geo(beta);
-  Envelope env;
-  env.beta = beta;
-  env.h = h;
-  const std::vector<Eigen::Vector3d> dirs = sampleDirections(geo, resolution);
-  env.points.reserve(dirs.size() * 16);
-  EnvelopeSummary& s = env.summary;
+  EnvelopeSummary s;
   s.h = h;
   for (double& m : s.maxAlong) m = -std::numeric_limits<double>::infinity();
   s.minSupport = std::numeric_limits<double>::infinity();
   DirectionData d;
-  for (const Eigen::Vector3d& u : dirs) {
+  const std::size_t directions = envelopeDirectionCount(resolution);
+  for (std::size_t k = 0; k < directions; ++k) {
+    const Eigen::Vector3d u = sampleDirection(geo, resolution, k);
     if (!prepare(geo, u, d)) continue;
     ++s.directions;
     const double support = d.n.sum();  // = H(u, ++++)·u / h
@@ -214,18 +211,29 @@ Envelope computeEnvelope(double beta, double h, std::size_t resolution) {
         }
       }
       ++s.counts[external ? 0 : 1][static_cast<int>(pt.cls)];
-      env.points.push_back(pt);
+      ++s.points;
+      if (sink) sink(pt);
     }
   }
-  s.points = env.points.size();
+  return s;
+}
+
+Envelope computeEnvelope(double beta, double h, std::size_t resolution) {
+  Envelope env;
+  env.beta = beta;
+  env.h = h;
+  if (resolution > 0) env.points.reserve(envelopeDirectionCount(resolution) * 16);
+  env.summary = streamEnvelope(beta, h, resolution,
+                               [&env](const EnvelopePoint& p) { env.points.push_back(p); });
   return env;
 }
 
-nlohmann::json summaryJson(const Envelope& env) {
-  const EnvelopeSummary& s = env.summary;
+nlohmann::json summaryJson(const Envelope& env) { return summaryJson(env.summary, env.beta); }
+
+nlohmann::json summaryJson(const EnvelopeSummary& s, double beta) {
   nlohmann::json j;
   j["h"] = s.h;
-  j["beta_deg"] = env.beta * 180.0 / M_PI;
+  j["beta_deg"] = beta * 180.0 / M_PI;
   j["points"] = s.points;
   j["directions"] = s.directions;
   static const char* keys[6] = {"+x", "-x", "+y", "-y", "+z", "-z"};

@@ -19,6 +19,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -69,12 +70,26 @@ struct Envelope {
 
 /// Samples the envelope and the internal singular surfaces: 16 points (2 external, 14 internal)
 /// per direction. `beta` in rad, `h` > 0 in N·m·s, `resolution` ≥ 1 lattice directions.
-/// Throws InputError for h ≤ 0 or resolution 0.
+/// Throws InputError for h ≤ 0 or resolution 0. Keeps every point: memory grows with
+/// `resolution` (about 1.3 KiB per direction); use streamEnvelope for large resolutions.
 Envelope computeEnvelope(double beta, double h, std::size_t resolution);
+
+/// Receives each point as it is computed.
+using EnvelopePointSink = std::function<void(const EnvelopePoint&)>;
+
+/// The same points as computeEnvelope, in the same order, handed to `sink` one at a time
+/// (may be empty: summary only); memory is O(1) in `resolution`. Returns the summary.
+EnvelopeSummary streamEnvelope(double beta, double h, std::size_t resolution,
+                               const EnvelopePointSink& sink);
+
+/// Directions sampled for `resolution`: the lattice plus the 6 axes and the 8 directions ±g_i.
+/// Each gives 16 points (fewer only where u lies on a gimbal axis).
+std::size_t envelopeDirectionCount(std::size_t resolution);
 
 /// Summary as JSON: { "h", "beta_deg", "points", "directions", "max_along": {"+x": ...},
 /// "min_support", "min_support_direction", "counts": { "external": {...}, "internal": {...} } }.
 nlohmann::json summaryJson(const Envelope& envelope);
+nlohmann::json summaryJson(const EnvelopeSummary& summary, double beta);
 
 /// The gimbal angles (rad, in (−π, π]) at which the cluster sits at H(u, ε).
 Vector4 singularGimbalAngles(const PyramidGeometry& geometry, const Eigen::Vector3d& u,

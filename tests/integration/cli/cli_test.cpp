@@ -117,6 +117,7 @@ TEST(Cli, DeterministicWithoutRealtime) {
 }
 
 struct BadInput {
+  std::string name;  // the case, as ctest prints it: CliBadInput.ExitsTwoNamingTheCulprit/NAME
   std::string args;
   std::string expected;  // substring of the one-line message
 };
@@ -132,28 +133,29 @@ TEST_P(CliBadInput, ExitsTwoNamingTheCulprit) {
 INSTANTIATE_TEST_SUITE_P(
     Classes, CliBadInput,
     ::testing::Values(
-        BadInput{"run --rig ecp750 --duration 1 --set plant.nope=1", "unknown parameter 'plant.nope'"},
-        BadInput{"run --rig ecp750 --duration 1 --set plant.JD=-5", "plant.JD: value -5 is outside"},
-        BadInput{"run --rig ecp750 --duration 1 --set controller.kp=fast",
+        BadInput{"unknown_parameter", "run --rig ecp750 --duration 1 --set plant.nope=1", "unknown parameter 'plant.nope'"},
+        BadInput{"parameter_below_its_minimum", "run --rig ecp750 --duration 1 --set plant.JD=-5", "plant.JD: value -5 is outside"},
+        BadInput{"parameter_not_a_number", "run --rig ecp750 --duration 1 --set controller.kp=fast",
                  "controller.kp: 'fast' is not a number"},
-        BadInput{"run --rig ecp750 --duration 1 --initial q9=1", "unknown signal 'q9'"},
-        BadInput{"run --rig ecp750 --duration 1 --initial q1=abc", "'abc' is not a number"},
-        BadInput{"run --rig ecp750 --sequence /nonexistent/seq.json",
+        BadInput{"unknown_initial_signal", "run --rig ecp750 --duration 1 --initial q9=1", "unknown signal 'q9'"},
+        BadInput{"initial_value_not_a_number", "run --rig ecp750 --duration 1 --initial q1=abc", "'abc' is not a number"},
+        BadInput{"unreadable_sequence_file", "run --rig ecp750 --sequence /nonexistent/seq.json",
                  "/nonexistent/seq.json: cannot read"},
-        BadInput{"run --rig ecp750 --sequence " +
+        BadInput{"malformed_sequence_json", "run --rig ecp750 --sequence " +
                      write("malformed.json", "{\"name\": \"x\",\n \"rig\": \"ecp750\", \"steps\": [}"),
                  "malformed.json:2:"},
-        BadInput{"run --rig ecp750 --sequence " +
+        BadInput{"unknown_mode_in_a_step", "run --rig ecp750 --sequence " +
                      write("badmode.json", "{\"name\": \"x\", \"rig\": \"ecp750\", \"steps\": "
                                            "[{\"name\": \"s\", \"mode\": \"warp\", \"duration\": 1}]}"),
                  "unknown mode 'warp'"},
-        BadInput{"run --rig ecp750 --sequence " + kRes + "/sequences/ecp750/../../rigs/ecp750.json",
+        BadInput{"rig_file_given_as_a_sequence", "run --rig ecp750 --sequence " + kRes + "/sequences/ecp750/../../rigs/ecp750.json",
                  "missing field 'name'"},
-        BadInput{"run --rig nosuchrig --duration 1", "unknown rig 'nosuchrig'"},
-        BadInput{"run --rig ecp750", "give --sequence FILE or --duration SECONDS"},
-        BadInput{"run --rig ecp750 --duration 1 --rate 0", "control rate"},
-        BadInput{"run --rig ecp750 --duration 1 --device bogus://x", "unknown scheme 'bogus'"},
-        BadInput{"run --duration 1", "--rig"},
-        BadInput{"params --rig ecp750 --set controller.kp", "expected NAME=VALUE"}));
+        BadInput{"unknown_rig", "run --rig nosuchrig --duration 1", "unknown rig 'nosuchrig'"},
+        BadInput{"neither_sequence_nor_duration", "run --rig ecp750", "give --sequence FILE or --duration SECONDS"},
+        BadInput{"zero_control_rate", "run --rig ecp750 --duration 1 --rate 0", "control rate"},
+        BadInput{"unknown_device_scheme", "run --rig ecp750 --duration 1 --device bogus://x", "unknown scheme 'bogus'"},
+        BadInput{"missing_rig_option", "run --duration 1", "--rig"},
+        BadInput{"set_without_a_value", "params --rig ecp750 --set controller.kp", "expected NAME=VALUE"}),
+    [](const ::testing::TestParamInfo<BadInput>& info) { return info.param.name; });
 
 }  // namespace

@@ -3,6 +3,8 @@
 // bounded by deadlines and killed on timeout; the emulator binds 127.0.0.1 on an ephemeral port.
 #include <gtest/gtest.h>
 
+#include <cctype>
+
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -255,7 +257,16 @@ INSTANTIATE_TEST_SUITE_P(Rigs, DevicesCliRunOtherRigs,
                          ::testing::Values(std::make_pair("gyrobike", "recovery.json"),
                                            std::make_pair("picosat", "yaw-slew-30.json"),
                                            // the identification step test, on a real link
-                                           std::make_pair("picosat", "gimbal-step-test.json")));
+                                           std::make_pair("picosat", "gimbal-step-test.json")),
+                         [](const ::testing::TestParamInfo<std::pair<const char*, const char*>>& info) {
+                           // "picosat_gimbal_step_test": the rig and the preset, as words.
+                           std::string name = std::string(info.param.first) + "_" + info.param.second;
+                           name = name.substr(0, name.rfind(".json"));
+                           for (char& c : name) {
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           }
+                           return name;
+                         });
 
 TEST(DevicesCliRun, EmulatorKilledMidRunEndsInTheSafeStateWithoutHanging) {
   // The rig's computer dies for good (no reconnect ever succeeds): the run cannot observe the

@@ -83,6 +83,7 @@ TEST(ParameterRegistry, ApplyValuesJsonIsAllOrNothing) {
 }
 
 struct BadFile {
+  const char* name;  // the case, as ctest prints it: MalformedRigFile.NamesFileLineAndField/NAME
   const char* text;
   const char* expected;  // substring of the message
 };
@@ -104,24 +105,25 @@ TEST_P(MalformedRigFile, NamesFileLineAndField) {
 INSTANTIATE_TEST_SUITE_P(
     Cases, MalformedRigFile,
     ::testing::Values(
-        BadFile{"{\"rig\": \"x\", \"parameters\": [ {\"name\": \"a\", \"default\": 1,} ]}",
+        BadFile{"malformed_json", "{\"rig\": \"x\", \"parameters\": [ {\"name\": \"a\", \"default\": 1,} ]}",
                 ":1:"},
-        BadFile{"{\"parameters\": []}", "missing string field 'rig'"},
-        BadFile{"{\"rig\": \"x\"}", "missing array field 'parameters'"},
-        BadFile{"{\"rig\": \"x\", \"parameters\": [\n {\"name\": \"a\"}]}",
+        BadFile{"missing_rig_name", "{\"parameters\": []}", "missing string field 'rig'"},
+        BadFile{"missing_parameter_list", "{\"rig\": \"x\"}", "missing array field 'parameters'"},
+        BadFile{"parameter_without_default", "{\"rig\": \"x\", \"parameters\": [\n {\"name\": \"a\"}]}",
                 ":2:2: parameter a: missing field 'default'"},
-        BadFile{"{\"rig\": \"x\", \"parameters\": [\n {\"name\": \"a\", \"default\": 5,\n"
+        BadFile{"default_outside_its_range", "{\"rig\": \"x\", \"parameters\": [\n {\"name\": \"a\", \"default\": 5,\n"
                 " \"max\": 1}]}",
                 ":2:27: parameter a: default value 5 is outside"},
-        BadFile{"{\"rig\": \"x\", \"parameters\": [{\"name\": \"a\", \"default\": 1, \"min\": "
+        BadFile{"minimum_not_a_number", "{\"rig\": \"x\", \"parameters\": [{\"name\": \"a\", \"default\": 1, \"min\": "
                 "\"low\"}]}",
                 "field 'min' value \"low\" is not a number"},
-        BadFile{"{\"rig\": \"x\", \"parameters\": [{\"name\": \"a\", \"type\": \"float\", "
+        BadFile{"unknown_type", "{\"rig\": \"x\", \"parameters\": [{\"name\": \"a\", \"type\": \"float\", "
                 "\"default\": 1}]}",
                 "unknown value 'float'"},
-        BadFile{"{\"rig\": \"x\", \"parameters\": [{\"name\": \"a\", \"default\": 1},"
+        BadFile{"duplicate_parameter", "{\"rig\": \"x\", \"parameters\": [{\"name\": \"a\", \"default\": 1},"
                 " {\"name\": \"a\", \"default\": 2}]}",
-                "duplicate parameter 'a'"}));
+                "duplicate parameter 'a'"}),
+    [](const ::testing::TestParamInfo<BadFile>& info) { return info.param.name; });
 
 TEST(ParameterRegistry, UnreadableFile) {
   EXPECT_THROW(ParameterRegistry::fromRigFile("/nonexistent/rig.json"), InputError);

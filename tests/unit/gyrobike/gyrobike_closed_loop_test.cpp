@@ -53,7 +53,10 @@ TEST_P(Recovery, HoldsWithinOneDegreeAfterTwoSeconds) {
   EXPECT_LT(s.maxAlpha, 60.0 * kDeg);     // within the gimbal's travel
 }
 
-INSTANTIATE_TEST_SUITE_P(Laws, Recovery, ::testing::Values("pd", "lqr"));
+INSTANTIATE_TEST_SUITE_P(Laws, Recovery, ::testing::Values("pd", "lqr"),
+                         [](const ::testing::TestParamInfo<const char*>& info) {
+                           return std::string(info.param);
+                         });
 
 TEST(GyrobikeClosedLoop, StaysUpWithBacklashNoiseAndCableTorque) {
   for (const char* seed : {"1", "2", "3"}) {

@@ -94,7 +94,11 @@ TEST(PicosatDynamics, ClusterTorqueIsMinusRateOfCmgMomentum) {
   State xp = x, xm = x;
   stepper.do_step(sys, xp, 0.0, e);
   stepper.do_step(sys, xm, 0.0, -e);
-  auto inertialCmg = [&](const State& s) { return PicosatPlant::rotation(s) * plant.cmgMomentum(s); };
+  // Eigen::Vector3d, not auto: an auto lambda would return the product expression of two
+  // temporaries that die at the return (stack-use-after-scope under AddressSanitizer).
+  auto inertialCmg = [&](const State& s) -> Eigen::Vector3d {
+    return PicosatPlant::rotation(s) * plant.cmgMomentum(s);
+  };
   const Eigen::Vector3d dH = (inertialCmg(xp) - inertialCmg(xm)) / (2 * e);
   const Eigen::Vector3d tau = PicosatPlant::rotation(x) * out.clusterTorque;
   EXPECT_LT((tau + dH).norm(), 1e-6 * dH.norm());
