@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
-# Runs the wire-protocol fuzzers for SECONDS each (default 20) with clang's libFuzzer,
-# AddressSanitizer and UndefinedBehaviorSanitizer, starting from tests/fuzz/corpus:
-#   devices_fuzz_decoder    the host's C++ decoder and payload decoders (fuzz_decoder.cpp)
-#   devices_fuzz_c_decoder  the reference firmware's C decoder against the C++ one, and its
-#                           device state machine (fuzz_c_decoder.cpp, devices/firmware)
-# New interesting inputs go to build-fuzz/corpus (not the checked-in corpus); crashes to
+# Runs each fuzz target for SECONDS (default 20) with clang's libFuzzer, AddressSanitizer and
+# UndefinedBehaviorSanitizer:
+#   devices_fuzz_decoder     the host's C++ decoder and payload decoders (fuzz_decoder.cpp)
+#   devices_fuzz_c_decoder   the reference firmware's C decoder against the C++ one, and its
+#                            device state machine (fuzz_c_decoder.cpp, devices/firmware)
+#   core_fuzz_sequence_file  the sequence parser, seeded with the shipped presets
+#   core_fuzz_rig_file       the rig-file parser, seeded with the shipped rig files
+# The wire targets start from tests/fuzz/corpus, the JSON targets also from tests/fuzz/corpus_json.
+# New interesting inputs go to build-fuzz/corpus-TARGET (not the checked-in corpora); crashes to
 # tests/fuzz/artifacts/ (git-ignored). Exit status: 0 clean, non-zero on a finding or build error.
 #
 #   tests/fuzz/run.sh 20            # CI
@@ -21,15 +24,27 @@ command -v "$cc" >/dev/null || { echo "run.sh: $cc not found (libFuzzer needs cl
 
 cmake -S "$here" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_C_COMPILER="$cc" \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-ninja -C "$build" -j2 devices_fuzz_decoder devices_fuzz_c_decoder >/dev/null
+targets=(devices_fuzz_decoder devices_fuzz_c_decoder core_fuzz_sequence_file core_fuzz_rig_file)
+ninja -C "$build" -j2 "${targets[@]}" >/dev/null
 mkdir -p "$here/artifacts"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-for target in devices_fuzz_decoder devices_fuzz_c_decoder; do
-  # Each target keeps its own new inputs (they are interesting to that target's coverage).
+# fuzz TARGET ARGS... SEED_DIR...: SECONDS of libFuzzer. Each target keeps its own new inputs
+# in build-fuzz/corpus-TARGET (they are interesting to that target's coverage).
+fuzz() {
+  local target="$1"
+  shift
   mkdir -p "$build/corpus-$target"
   echo "run.sh: $target for $seconds s" >&2
-  "$build/$target" -max_total_time="$seconds" -max_len=4096 -timeout=10 \
+  "$build/$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
     -artifact_prefix="$here/artifacts/$target-" -print_final_stats=1 \
-    "$build/corpus-$target" "$here/corpus"
-done
+    "$build/corpus-$target" "$@"
+}
+status=0
+fuzz devices_fuzz_decoder -max_len=4096 "$here/corpus" || status=1
+fuzz devices_fuzz_c_decoder -max_len=4096 "$here/corpus" || status=1
+fuzz core_fuzz_sequence_file -max_len=65536 "$root/resources/sequences/ecp750" \
+  "$root/resources/sequences/gyrobike" "$root/resources/sequences/picosat" "$here/corpus_json" \
+  || status=1
+fuzz core_fuzz_rig_file -max_len=65536 "$root/resources/rigs" "$here/corpus_json" || status=1
+exit $status
