@@ -4,11 +4,16 @@
 # load change hits both) and prints the best CPU time of each, the ratio and the load average,
 # as the rows of docs/performance/recorder.md.
 #
-#   tests/bench/recorder/compare_csv_export.sh [BUILD_DIR] [N]     (default: build 5)
+#   tests/bench/recorder/compare_csv_export.sh [BUILD_DIR] [N] [BEFORE_CMGLAB]  (build 5)
+#
+# With BEFORE_CMGLAB (a cmglab binary built before the change, e.g. main's), it also times the
+# whole `cmglab run --rig ecp750 --duration 40 --record FILE.csv` process of both binaries,
+# interleaved, best of N (user + sys CPU seconds from /usr/bin/time).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../../.." && pwd)"
 build="${1:-$here/build}"
 n="${2:-5}"
+before_bin="${3:-}"
 bench="$build/tests/bench/recorder/recorder_bench"
 [ -x "$bench" ] || { echo "no $bench (build the recorder_bench target)" >&2; exit 2; }
 tmp="$(mktemp -d)"
@@ -20,6 +25,18 @@ for i in $(seq 1 "$n"); do
       --benchmark_format=json --benchmark_min_time=0.5 >"$tmp/run-$i-$variant.json" 2>/dev/null
   done
 done
+if [ -n "$before_bin" ]; then
+  for i in $(seq 1 "$n"); do
+    for variant in before after; do
+      bin="$build/cmglab"
+      [ "$variant" = before ] && bin="$before_bin"
+      runs="$tmp/runs-$variant-$i"
+      /usr/bin/time -f "%U %S" -o "$tmp/time-$variant-$i" "$bin" run --rig ecp750 --duration 40 \
+        --runs-dir "$runs" --record "$runs/run.csv" >/dev/null 2>&1
+      rm -rf "$runs"
+    done
+  done
+fi
 load_after="$(cut -d' ' -f1-3 /proc/loadavg)"
 python3 - "$tmp" "$load_before" "$load_after" "$n" <<'PY'
 import glob, json, sys
@@ -39,4 +56,14 @@ for what, label in (("CsvRows", "rows of a 40 s ECP 750 run formatted (40 000 ro
     if a is None or b is None:
         continue
     print(f"| {label} | {a:.1f} ms | {b:.1f} ms | {a / b:.2f}x |")
+def cpu(variant):
+    times = []
+    for path in glob.glob(f"{tmp}/time-{variant}-*"):
+        u, s = open(path).read().split()[:2]
+        times.append(float(u) + float(s))
+    return min(times) if times else None
+a, b = cpu("before"), cpu("after")
+if a is not None and b is not None:
+    print(f"| whole `cmglab run --rig ecp750 --duration 40 --record FILE.csv` process, CPU | "
+          f"{a * 1000:.0f} ms | {b * 1000:.0f} ms | {a / b:.2f}x |")
 PY
