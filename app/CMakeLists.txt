@@ -23,6 +23,8 @@ target_sources(cmglab PRIVATE cli/envelope_command.cpp cli/steer_command.cpp)
 if(TARGET cmg_devices AND EXISTS ${PROJECT_SOURCE_DIR}/devices/register_devices.h)
   target_link_libraries(cmglab PRIVATE cmg_devices)
   target_compile_definitions(cmglab PRIVATE CMGLAB_HAVE_DEVICES)
+  # `cmglab devices`: serial ports from sysfs (devices/transport/serial_ports.h).
+  target_sources(cmglab PRIVATE cli/devices_command.cpp)
 endif()
 if(CMGLAB_BUILD_GUI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gui/CMakeLists.txt)
   add_subdirectory(gui)

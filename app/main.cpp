@@ -17,6 +17,7 @@
 #include "app/cli/steer_command.h"
 #include "core/common/errors.h"
 #ifdef CMGLAB_HAVE_DEVICES
+#include "app/cli/devices_command.h"
 #include "devices/register_devices.h"
 #endif
 #ifdef CMGLAB_HAVE_GUI
@@ -51,6 +52,9 @@ int main(int argc, char** argv) {
   cmg::app::addEnvelopeCommand(app, context);
   cmg::app::addSteerCommand(app, context);
   cmg::app::addIdentCommand(app, context);
+#ifdef CMGLAB_HAVE_DEVICES
+  cmg::app::addDevicesCommand(app, context);
+#endif
 #ifdef CMGLAB_HAVE_AMBS
   cmg::app::addAmbsSizeCommand(app, context);
 #endif

@@ -17,6 +17,7 @@ add_library(cmg_devices STATIC
   transport/tcp_stream.cpp
   transport/serial_stream.cpp
   transport/descriptor_stream.cpp
+  transport/serial_ports.cpp
   drivers/wire_device.cpp
   register_devices.cpp
 )

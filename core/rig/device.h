@@ -19,6 +19,8 @@
 #include <string_view>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "core/params/parameter_registry.h"
 #include "core/signals/signal_layout.h"
 
@@ -101,6 +103,18 @@ class Device {
   /// takes the safe state as reached once the link has been down for this long (and says that the
   /// state was not observed). A device answering 0 stays Stopping until its link returns.
   virtual double failsafeTimeout_s() const noexcept { return 0.0; }
+  /// Control thread, after read(): true once for each new trip of that failsafe the device
+  /// reported (a real rig's firmware watchdog zeroed its actuators because our commands stopped
+  /// reaching it). The session latches FaultCode::FirmwareWatchdog on it.
+  virtual bool failsafeTripped() noexcept { return false; }
+
+  /// Owner thread, after deactivate(): extra keys for the run summary's `link` object, counted
+  /// to the end of the run (a simulated device has none).
+  virtual nlohmann::json linkSummary() const { return nlohmann::json::object(); }
+  /// Owner thread, after deactivate(): the device's own events of the run (connects, losses,
+  /// reconnects, stale episodes, rate-limited error reports) as summary events
+  /// `{"t": run time s, "type": ..., ...}`, oldest first.
+  virtual nlohmann::json runEvents() const { return nlohmann::json::array(); }
 };
 
 }  // namespace cmg::core

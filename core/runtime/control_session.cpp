@@ -221,6 +221,9 @@ void ControlSession::tick() noexcept {
   } else {
     lostTicks_ = 0;
   }
+  // The device says its own failsafe zeroed the actuators: our commands stopped reaching it, so
+  // whatever the controller did since then did not happen. That run cannot count as completed.
+  if (device_->failsafeTripped()) latch(FaultCode::FirmwareWatchdog, -1, 0.0, 0.0);
 
   double* sig = signals_.data();
   if (!safety_.latched()) {
@@ -253,6 +256,10 @@ void ControlSession::tick() noexcept {
   if (safety_.latched()) {
     // Same tick as the trip: the actuators written below are already the safe-stop commands.
     bool safe = rig_->updateSafeStop(in, actuators_.data(), sig);
+    // "Stopped" is only believed from fresh readings: at the tick the link goes Lost (or while
+    // the data are Stale) the sensors hold the last good values, which may show a rig at rest
+    // that is still moving.
+    if (in.status != ReadStatus::Ok) safe = false;
     if (in.status == ReadStatus::Lost) {
       // No fresh measurement: a closed-loop stop computed from the last good (stale) reading
       // could push the rig anywhere if the commands still get through (a one-way loss). Motors

@@ -20,6 +20,9 @@
 // state is reached). While the device reads Lost the commands are the rig's linkLostCommands()
 // (motors off: a stop computed from stale readings is not trusted), and once it has read Lost for the device's
 // failsafeTimeout_s the safe state is taken as reached, unobserved (SafeStateReached a = 1).
+// The safe state is observed (a = 0) only on a tick that read Ok: never from stale readings.
+// A device reporting that its own failsafe tripped (Device::failsafeTripped) latches
+// FaultCode::FirmwareWatchdog.
 //
 // Thread: construct, configure(), setInitial(), loadSequence(), activate() on the owner thread.
 // tick(), applyParameter(), requestStop(), startSequence(), pauseSequence(), skipStep(),

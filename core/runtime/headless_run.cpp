@@ -234,6 +234,12 @@ RunOutcome runHeadless(const RunOptions& options) {
   }
   s["checks"] = checks;
   s["parameters"] = params.valuesJson();
+  // The device's own events (link connects, losses, reconnects, stale episodes), in time order
+  // with the loop's.
+  for (auto& e : session.device().runEvents()) events.push_back(std::move(e));
+  std::stable_sort(events.begin(), events.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
+    return a.value("t", 0.0) < b.value("t", 0.0);
+  });
   s["events"] = events;
   s["timing"] = toJson(loop.timing());
   s["timing"]["scheduling"] = loop.scheduling();
@@ -248,6 +254,7 @@ RunOutcome runHeadless(const RunOptions& options) {
                {"frames_sent", h.framesSent}, {"crc_errors", h.crcErrors},
                {"sequence_gaps", h.sequenceGaps}, {"resyncs", h.resyncs},
                {"latency_s", h.latency_s},  {"jitter_s", h.jitter_s}};
+  s["link"].update(session.device().linkSummary());  // counted to the end of the run
 
   std::string status = "completed";
   if (session.fault() != FaultCode::None) {

@@ -24,6 +24,7 @@ const char* toString(FaultCode code) {
     case FaultCode::LinkLost: return "link_lost";
     case FaultCode::NonFinite: return "non_finite";
     case FaultCode::Watchdog: return "watchdog";
+    case FaultCode::FirmwareWatchdog: return "firmware_watchdog";
   }
   return "?";
 }

@@ -40,6 +40,7 @@ enum class FaultCode : std::uint8_t {
   LinkLost = 4,     ///< device reported ReadStatus::Lost
   NonFinite = 5,    ///< the controller produced NaN/inf
   Watchdog = 6,     ///< missed deadlines / stall (raised by the real-time loop)
+  FirmwareWatchdog = 7,  ///< the device reports that its own watchdog zeroed the actuators
 };
 const char* toString(FaultCode code);
 

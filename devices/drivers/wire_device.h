@@ -14,7 +14,11 @@
 //
 // read() status: Ok while the newest telemetry is younger than the stale age; Stale (last good
 // values) up to the watchdog time; Lost beyond it or while the link is down (link_watchdog.h).
-// Defaults from the control period; URL options stale_ms / watchdog_ms override.
+// Defaults from the frame period the device negotiated in HelloAck (before the first handshake:
+// the control period); URL options stale_ms / watchdog_ms override. Stale reads are counted and
+// their episodes reported (signal link.status, summary link.stale_*, events link_stale).
+// A write() on a tick whose read() returned Lost is flagged (CommandSnapshot::linkLost): the
+// link then sends only the first such command (docs/protocol.md, one-way outages).
 
 #include <memory>
 #include <string>
@@ -25,6 +29,7 @@
 #include "core/rig/device.h"
 #include "core/rig/rig.h"
 #include "devices/link/device_url.h"
+#include "devices/link/link_event.h"
 #include "devices/link/link_clock.h"
 #include "devices/link/link_snapshot.h"
 #include "devices/link/link_watchdog.h"
@@ -73,15 +78,23 @@ class WireDevice final : public core::Device {
   void advance(double) noexcept override {}
 
   /// link.up, link.age, link.frames, link.crc_errors, link.gaps, link.resyncs, link.latency,
-  /// link.jitter, link.firmware_watchdog.
+  /// link.jitter, link.firmware_watchdog, link.status (0 Ok, 1 Stale, 2 Lost), link.late_frames.
   void describeSignals(core::SignalLayout& layout) const override;
   void fillSignals(double* out) const noexcept override;
   core::DeviceHealth health() const noexcept override;
   /// The firmware watchdog the protocol requires (URL failsafe_ms, default 100 ms).
   double failsafeTimeout_s() const noexcept override { return url_.failsafe_s; }
+  /// True once per new firmware-watchdog trip seen in telemetry (status bit 0 rising).
+  bool failsafeTripped() noexcept override;
+  /// late_frames, connections, link_downs, stale_*, firmware_watchdog_*, latency p50/p99, ...
+  nlohmann::json linkSummary() const override;
+  /// link_connected / link_reconnected / link_lost / link_error / link_refused /
+  /// firmware_watchdog / link_stale, at run time (s since the first read).
+  nlohmann::json runEvents() const override;
 
   /// Owner thread: link events (connects, errors, refusals) so far.
   std::vector<std::string> events() const;
+  std::vector<LinkEvent> timedEvents() const;
   /// Control thread: the newest snapshot read() saw (sequence, device time: benchmarks).
   const LinkSnapshot& lastSnapshot() const noexcept { return telemetry_.readSlot(); }
   const WatchdogTimes& watchdogTimes() const noexcept { return watchdog_; }
@@ -105,11 +118,30 @@ class WireDevice final : public core::Device {
   TripleBuffer<LinkSnapshot> telemetry_;
   TripleBuffer<CommandSnapshot> commands_;
   std::uint64_t commandCount_ = 0;  // control thread
+  core::ReadStatus lastStatus_ = core::ReadStatus::Lost;  // control thread: of the last read()
+  std::uint64_t tripsSeen_ = 0;                            // control thread
+  // Run-time anchor (control thread's first read after activate; read by the owner afterwards).
+  bool anchored_ = false;
+  double anchorT_ = 0.0;
+  std::int64_t anchorNs_ = 0;
+  // Stale bookkeeping (control thread; fixed size: no allocation in read()).
+  struct StaleEpisode {
+    double start = 0.0, end = -1.0;  // run time; end < 0: still stale
+    bool endedLost = false;
+  };
+  static constexpr std::size_t kMaxStaleEpisodes = 64;
+  StaleEpisode stale_[kMaxStaleEpisodes];
+  std::size_t staleCount_ = 0;      // episodes recorded
+  std::uint64_t staleEpisodes_ = 0; // episodes in total
+  std::uint64_t staleReads_ = 0;
+  std::uint64_t lostReads_ = 0;
+  double staleMax_s_ = 0.0;
+  double staleStart_ = 0.0;
 
   std::unique_ptr<boost::asio::io_context> io_;
   std::unique_ptr<HostLink> link_;
   std::thread ioThread_;
-  std::vector<std::string> pastEvents_;  // of earlier activations
+  std::vector<LinkEvent> pastEvents_;  // of earlier activations
 };
 
 }  // namespace cmg::devices

@@ -88,7 +88,13 @@ DeviceUrl DeviceUrl::parse(const std::string& url) {
       else bad(url, "stop must be 1|1.5|2, got", value);
     } else if (u.kind == Kind::Serial && key == "flow") {
       if (value == "none") u.flow = FlowControl::None;
-      else if (value == "software") u.flow = FlowControl::Software;
+      else if (value == "software")
+        // XON/XOFF reserves the bytes 0x11 and 0x13 and the line driver swallows them, but a
+        // COBS-stuffed frame may contain any byte except 0x00 (its CRC and counts do): frames
+        // would be corrupted at random.
+        bad(url, "flow=software (XON/XOFF) cannot carry COBS frames, which use every byte value "
+                 "but 0x00 (use flow=none or flow=hardware); got flow",
+            value);
       else if (value == "hardware") u.flow = FlowControl::Hardware;
       else bad(url, "flow must be none|software|hardware, got", value);
     } else {

@@ -2,7 +2,9 @@
 // Parsed device URL of a wire device:
 //
 //   tcp://HOST:PORT[?opts]
-//   serial:///dev/ttyUSB0[?baud=115200&parity=none|odd|even&stop=1|1.5|2&flow=none|software|hardware&bits=8&opts]
+//   serial:///dev/ttyUSB0[?baud=115200&parity=none|odd|even&stop=1|1.5|2&flow=none|hardware&bits=8&opts]
+//
+// flow=software (XON/XOFF) is refused: it cannot carry COBS frames (docs/protocol.md).
 //
 // Common opts (all optional): failsafe_ms (the device's firmware watchdog, default 100),
 // watchdog_ms (link lost after this silence; default from the frame
@@ -20,7 +22,7 @@ struct DeviceUrl {
   enum class Kind { Tcp, Serial };
   enum class Parity { None, Odd, Even };
   enum class StopBits { One, OnePointFive, Two };
-  enum class FlowControl { None, Software, Hardware };
+  enum class FlowControl { None, Software, Hardware };  ///< Software: never parsed (refused)
 
   std::string text;  ///< the URL as given
   Kind kind = Kind::Tcp;

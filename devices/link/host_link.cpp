@@ -8,7 +8,9 @@
 
 #include <boost/asio/post.hpp>
 
+#include "devices/link/link_watchdog.h"
 #include "devices/protocol/byte_io.h"
+#include "devices/transport/serial_stream.h"
 
 namespace cmg::devices {
 
@@ -26,6 +28,15 @@ std::string hex32(std::uint32_t v) {
   std::snprintf(b, sizeof b, "0x%08" PRIx32, v);
   return b;
 }
+
+std::string secondsText(double s, int digits) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.*f s", digits, s);
+  return b;
+}
+
+constexpr std::int64_t kReportWindowNs = 1'000'000'000;
+constexpr std::int64_t kTimedHeartbeatNs = 100'000'000;
 }  // namespace
 
 HostLink::HostLink(asio::io_context& io, DeviceUrl url, const WireSchema& schema,
@@ -69,8 +80,10 @@ void HostLink::stop() {
     openTimer_.cancel();
     reconnectTimer_.cancel();
     tickTimer_.cancel();
-    working_.linkUp = false;
-    publish();
+    flushReports(clock_.nowNs(), true);
+    // The final counters, to the end of the run; linkUp stays what the run ended with (our own
+    // close is not a link loss).
+    publish(true);
     if (!writing_) closeAfterStop();
   });
 }
@@ -101,6 +114,14 @@ std::pair<HandshakeOutcome, std::string> HostLink::waitFirstHandshake(double tim
 
 std::vector<std::string> HostLink::events() const {
   std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::string> out;
+  out.reserve(events_.size());
+  for (const auto& e : events_) out.push_back(e.text);
+  return out;
+}
+
+std::vector<LinkEvent> HostLink::timedEvents() const {
+  std::lock_guard<std::mutex> lock(mutex_);
   return events_;
 }
 
@@ -109,21 +130,90 @@ HelloAckMsg HostLink::capabilities() const {
   return capabilities_;
 }
 
-void HostLink::event(const std::string& text) {
-  if (options_.printEvents) std::fprintf(stderr, "cmglab: device %s: %s\n", url_.text.c_str(), text.c_str());
+void HostLink::event(const std::string& type, const std::string& text, bool print) {
   std::lock_guard<std::mutex> lock(mutex_);
-  events_.push_back(text);
+  lastError_ = text;
+  if (events_.size() >= kMaxEvents) {
+    ++eventsDropped_;  // bounded: a misbehaving device cannot grow the log without end
+    return;
+  }
+  if (print && options_.printEvents)
+    std::fprintf(stderr, "cmglab: device %s: %s\n", url_.text.c_str(), text.c_str());
+  if (events_.size() + 1 == kMaxEvents) {
+    events_.push_back({clock_.nowNs(), "link_error",
+                       "event log full (" + std::to_string(kMaxEvents) +
+                           " events): later link events are counted only"});
+    return;
+  }
+  events_.push_back({clock_.nowNs(), type, text});
+}
+
+void HostLink::report(const char* key, const std::string& type, const std::string& text) {
+  const std::int64_t now = clock_.nowNs();
+  RateLimit* r = nullptr;
+  for (auto& l : limits_)
+    if (l.key == key) r = &l;
+  if (!r) {
+    limits_.push_back(RateLimit{key, type, "", -1, 0});
+    r = &limits_.back();
+  }
+  if (r->windowStartNs < 0 || (r->suppressed == 0 && now - r->windowStartNs >= kReportWindowNs)) {
+    r->windowStartNs = now;
+    event(type, text);
+    return;
+  }
+  ++r->suppressed;
+  r->lastText = text;
+  std::lock_guard<std::mutex> lock(mutex_);
   lastError_ = text;
 }
 
-void HostLink::publish() {
+void HostLink::flushReports(std::int64_t nowNs, bool all) {
+  for (auto& r : limits_) {
+    if (r.suppressed == 0 || (!all && nowNs - r.windowStartNs < kReportWindowNs)) continue;
+    const double window = static_cast<double>(nowNs - r.windowStartNs) * 1e-9;
+    event(r.type, std::to_string(r.suppressed) + " more in the last " +
+                      (window <= 1.05 ? std::string("second") : secondsText(window, 1)) +
+                      " (latest: " + r.lastText + ")");
+    r.suppressed = 0;
+    r.windowStartNs = nowNs;
+  }
+}
+
+void HostLink::reportDecoderErrors() {
+  const DecoderCounters& c = decoder_.counters();
+  if (c.crcErrors == reported_.crcErrors && c.resyncs == reported_.resyncs &&
+      c.versionErrors == reported_.versionErrors)
+    return;
+  std::string what;
+  if (c.crcErrors != reported_.crcErrors) what = "frame with a wrong CRC-32C";
+  else if (c.resyncs != reported_.resyncs) what = "malformed data (bad COBS, length or an over-long run)";
+  else
+    what = "frame of protocol version " + std::to_string(c.lastForeignVersion) + " (this host speaks " +
+           std::to_string(kProtocolVersion) + ")";
+  reported_ = c;
+  report("decoder", "link_error",
+         "discarded " + what + "; so far " + std::to_string(c.crcErrors) + " CRC errors, " +
+             std::to_string(c.resyncs) + " framing errors, " + std::to_string(c.versionErrors) +
+             " foreign-version frames");
+}
+
+void HostLink::publish(bool quantiles) {
   const DecoderCounters& c = decoder_.counters();
   working_.crcErrors = c.crcErrors;
   working_.resyncs = c.resyncs;
+  working_.versionErrors = c.versionErrors;
   working_.sequenceGaps = sequence_.lost();
   working_.lateFrames = sequence_.late();
   working_.latency_s = stats_.latencyMean_s();
   working_.jitter_s = stats_.jitter_s();
+  // The quantile scan is ~500 bins: a few times a second is plenty for a status display.
+  const std::int64_t now = clock_.nowNs();
+  if (quantiles || lastQuantilesNs_ < 0 || now - lastQuantilesNs_ > 200'000'000) {
+    lastQuantilesNs_ = now;
+    working_.latencyP50_s = latencyHistogram_.quantile(0.5);
+    working_.latencyP99_s = latencyHistogram_.quantile(0.99);
+  }
   telemetryOut_.writeSlot() = working_;
   telemetryOut_.publish();
 }
@@ -136,26 +226,62 @@ void HostLink::connect() {
   decoder_.reset();
   sequence_.reset();
   stats_.breakInterval();
+  clockFilter_.reset();
   txQueue_.clear();
   writing_ = false;
   lastTimedHeartbeatNs_ = -1;
+  lostCommandSent_ = false;
+  lastFrameTripped_ = false;
+  attemptStart_ = decoder_.counters();
+  attemptFrames_ = 0;
   // One timer covers open + hello: a device that accepts the connection but never answers is
-  // as useless as one that refuses it.
+  // as useless as one that refuses it. Each attempt gets a third of connect_timeout_ms (0.2 to
+  // 1 s), so that activate() sees several attempts within its budget.
   openTimer_.expires_after(seconds(std::min(1.0, std::max(0.2, url_.connectTimeout_s / 3))));
   openTimer_.async_wait([this, gen](const error_code& ec) {
     if (ec || gen != generation_) return;
-    if (phase_ == Phase::Opening || phase_ == Phase::AwaitHelloAck ||
-        phase_ == Phase::AwaitInitialAcks)
-      dropConnection(phase_ == Phase::Opening ? "connect timed out"
-                                              : "no answer to hello (is a cmglab firmware for rig '" +
-                                                    schema_.rig + "' at the other end?)");
+    if (phase_ == Phase::Opening) return dropConnection("connect timed out");
+    if (phase_ == Phase::AwaitHelloAck || phase_ == Phase::AwaitInitialAcks)
+      dropConnection(helloTimeoutText());
   });
   stream_->asyncOpen([this, gen](const error_code& ec) { onOpened(ec, gen); });
 }
 
+std::string HostLink::helloTimeoutText() const {
+  const DecoderCounters& c = decoder_.counters();
+  const std::uint64_t bytes = c.bytes - attemptStart_.bytes;
+  const std::uint64_t crc = c.crcErrors - attemptStart_.crcErrors;
+  const std::uint64_t framing = c.resyncs - attemptStart_.resyncs;
+  const std::uint64_t version = c.versionErrors - attemptStart_.versionErrors;
+  std::string text = std::string(phase_ == Phase::AwaitInitialAcks ? "no answer to SetInitial"
+                                                                   : "no answer to hello") +
+                     " within " + secondsText(std::min(1.0, std::max(0.2, url_.connectTimeout_s / 3)), 1) +
+                     ": ";
+  if (bytes == 0)
+    return text + "received nothing at all (is the device powered and a cmglab firmware for rig '" +
+           schema_.rig + "' at the other end" +
+           (url_.kind == DeviceUrl::Kind::Serial ? ", on this port?)" : "?)");
+  text += "received " + std::to_string(bytes) + " bytes: " + std::to_string(attemptFrames_) +
+          " valid frames";
+  if (phase_ == Phase::AwaitHelloAck) text += " (none a HelloAck)";
+  text += ", " + std::to_string(crc) + " CRC errors, " + std::to_string(framing) +
+          " framing errors";
+  if (version > 0)
+    text += ", " + std::to_string(version) + " frames of protocol version " +
+            std::to_string(c.lastForeignVersion) + " (this host speaks " +
+            std::to_string(kProtocolVersion) + ")";
+  if (attemptFrames_ == 0 && version == 0)
+    text += url_.kind == DeviceUrl::Kind::Serial
+                ? " — wrong baud rate or framing, or not a cmglab firmware"
+                : " — not a cmglab firmware";
+  return text;
+}
+
 void HostLink::onOpened(const error_code& ec, std::uint64_t gen) {
   if (gen != generation_) return;
-  if (ec) return dropConnection("cannot open " + stream_->describe() + ": " + ec.message());
+  if (ec)
+    return dropConnection("cannot open " + stream_->describe() + ": " + ec.message() +
+                          (url_.kind == DeviceUrl::Kind::Serial ? serialOpenErrorHint(ec) : ""));
   phase_ = Phase::AwaitHelloAck;
   readMore(gen);
   HelloMsg hello;
@@ -173,12 +299,14 @@ void HostLink::readMore(std::uint64_t gen) {
     if (gen != generation_) return;
     if (ec) return dropConnection("link lost: " + ec.message());
     decoder_.feed(rxBuf_, n, [this](const FrameView& f) { onFrame(f); });
+    if (gen == generation_) reportDecoderErrors();
     if (gen == generation_ && phase_ != Phase::Refused && phase_ != Phase::Stopped) readMore(gen);
   });
 }
 
 void HostLink::onFrame(const FrameView& frame) {
   lastRxNs_ = clock_.nowNs();
+  ++attemptFrames_;
   // Sequence numbers count every frame the device sends (telemetry, heartbeats, acks), so gaps
   // are tracked over all of them; a late telemetry frame is discarded below.
   lastSequenceResult_ = sequence_.accept(frame.header.sequence);
@@ -214,21 +342,37 @@ void HostLink::onFrame(const FrameView& frame) {
       break;
     case MessageType::Heartbeat:
       // Refreshes lastRxNs_ (keeps the connection, not the data, alive). An 8-byte payload is
-      // the echo of a timed heartbeat: the round trip with the smallest delay gives the best
-      // clock offset (NTP's minimum filter), which the latency statistic depends on.
-      if (frame.payloadSize == 8) {
-        ByteReader r(frame.payload, frame.payloadSize);
-        const std::uint32_t echo = r.u32();
-        const std::uint32_t device = r.u32();
-        const std::int32_t rtt = static_cast<std::int32_t>(hostUs() - echo);
-        if (rtt >= 0 && rtt < bestRtt_us_) {
-          bestRtt_us_ = rtt;
-          clockOffset_us_ = device - (echo + static_cast<std::uint32_t>(rtt / 2));
-        }
-      }
+      // the echo of a timed heartbeat, for the clock offset.
+      if (frame.payloadSize == 8) onHeartbeatEcho(frame);
       break;
     default:
       break;  // host-bound traffic of an unknown type is ignored (forward compatibility)
+  }
+}
+
+void HostLink::onHeartbeatEcho(const FrameView& frame) {
+  ByteReader r(frame.payload, frame.payloadSize);
+  const std::uint32_t echo = r.u32();
+  const std::uint32_t device = r.u32();
+  // Only an echo of a time we sent is a round trip; each is used once.
+  bool sent = false;
+  for (auto& t : sentEchoes_) {
+    if (t != 0 && t == echo) {
+      t = 0;
+      sent = true;
+      break;
+    }
+  }
+  const std::int32_t rtt = static_cast<std::int32_t>(hostUs() - echo);
+  const bool ok = sent && clockFilter_.accept(echo, device, rtt, clock_.nowNs());
+  working_.clockSteps = clockFilter_.steps();
+  if (!ok) {
+    ++working_.rejectedEchoes;
+    report("echo", "link_error",
+           "impossible clock echo ignored: host time " + std::to_string(echo) + " us " +
+               (sent ? "gives a round trip of " + std::to_string(rtt) + " us"
+                     : std::string("was never sent")) +
+               " (" + std::to_string(working_.rejectedEchoes) + " so far)");
   }
 }
 
@@ -250,13 +394,36 @@ void HostLink::onHelloAck(const FrameView& frame) {
   if (ack.rig != schema_.rig)
     return refuse(HandshakeOutcome::Refused,
                   "firmware is for rig '" + ack.rig + "', not '" + schema_.rig + "'");
-  // NTP-style offset: the device stamped its clock roughly half-way through the round trip.
+  if (ack.telemetryFields != schema_.telemetry.size() || ack.commandFields != schema_.command.size())
+    return refuse(HandshakeOutcome::Refused,
+                  "firmware '" + ack.firmware + "' announces " +
+                      std::to_string(ack.telemetryFields) + " telemetry and " +
+                      std::to_string(ack.commandFields) + " command fields, but the schema of rig '" +
+                      schema_.rig + "' has " + std::to_string(schema_.telemetry.size()) + " and " +
+                      std::to_string(schema_.command.size()) +
+                      " (status byte not counted): refusing the device");
+  // NTP-style offset: the device stamped its clock roughly half-way through the round trip. An
+  // echo of another time than our Hello's is impossible and not used (the heartbeats follow).
   const std::int32_t rtt = static_cast<std::int32_t>(now - ack.echoHostTime_us);
-  const std::uint32_t mid = ack.echoHostTime_us + static_cast<std::uint32_t>(rtt / 2);
-  clockOffset_us_ = ack.deviceTime_us - mid;
-  bestRtt_us_ = rtt >= 0 ? rtt : INT32_MAX;
+  if (ack.echoHostTime_us != helloTime_us_ ||
+      !clockFilter_.accept(ack.echoHostTime_us, ack.deviceTime_us, rtt, clock_.nowNs())) {
+    ++working_.rejectedEchoes;
+    report("echo", "link_error",
+           "impossible clock echo in HelloAck ignored: echoes host time " +
+               std::to_string(ack.echoHostTime_us) + " us, the Hello said " +
+               std::to_string(helloTime_us_) + " us");
+  }
   if (ack.framePeriod_us > 0) stats_.setPeriod(ack.framePeriod_us * 1e-6);
-  event("connected (" + stream_->describe() + ", firmware '" + ack.firmware + "', schema " +
+  // The link watchdog scales with the period the device will actually stream at.
+  const double period = ack.framePeriod_us > 0 ? ack.framePeriod_us * 1e-6 : options_.framePeriod_s;
+  const WatchdogTimes w = WatchdogTimes::forPeriod(period, url_.stale_s, url_.watchdog_s);
+  working_.staleNs = w.staleNs;
+  working_.lostNs = w.lostNs;
+  working_.framePeriod_us = ack.framePeriod_us;
+  silence_s_ = options_.silenceReconnect_s > 0.0
+                   ? options_.silenceReconnect_s
+                   : std::max(1.0, 5.0 * static_cast<double>(w.lostNs) * 1e-9);
+  event(firstSession_ ? "link_connected" : "link_reconnected", std::string(firstSession_ ? "connected" : "reconnected") + " (" + stream_->describe() + ", firmware '" + ack.firmware + "', schema " +
         hex32(ack.schemaHash) + ", frame period " + std::to_string(ack.framePeriod_us) +
         " us, round trip " + std::to_string(rtt) + " us)");
 
@@ -303,25 +470,50 @@ void HostLink::onTelemetry(const FrameView& frame) {
   std::uint8_t status = 0;
   std::int32_t raw[kMaxWireFields];
   if (!schema_.unpackTelemetry(frame.payload, frame.payloadSize, status, raw)) {
-    event("telemetry frame of " + std::to_string(frame.payloadSize) + " bytes, schema says " +
-          std::to_string(schema_.telemetryPayloadSize()) + ": discarded");
+    ++working_.badTelemetry;
+    report("telemetry_size", "link_error",
+           "telemetry frame of " + std::to_string(frame.payloadSize) + " bytes, schema says " +
+               std::to_string(schema_.telemetryPayloadSize()) + ": discarded (" +
+               std::to_string(working_.badTelemetry) + " so far)");
+    publish();
     return;
   }
   if (lastSequenceResult_ < 0) {
     publish();  // late/duplicate: counted, values not taken
     return;
   }
-  const std::uint32_t rxUs = static_cast<std::uint32_t>(lastRxNs_ / 1000);
-  const std::int32_t latency_us =
-      static_cast<std::int32_t>(rxUs - frame.header.timestamp_us + clockOffset_us_);
-  stats_.onFrame(lastRxNs_, latency_us * 1e-6);
+  double latency = std::nan("");
+  if (clockFilter_.valid()) {
+    const std::uint32_t rxUs = static_cast<std::uint32_t>(lastRxNs_ / 1000);
+    latency = static_cast<std::int32_t>(rxUs - frame.header.timestamp_us + clockFilter_.offset_us()) *
+              1e-6;
+    // More negative than the offset's uncertainty (rtt/2) allows, or longer than any link that
+    // still reads Ok: the device clock jumped. Not a latency; ask for a fresh round trip now.
+    const double floor = -(clockFilter_.rtt_us() * 0.5e-6 + 0.002);
+    if (latency < floor || latency > 2.0) {
+      latency = std::nan("");
+      ++working_.clockUnknownFrames;
+      if (lastTimedHeartbeatNs_ >= 0 && lastRxNs_ - lastTimedHeartbeatNs_ > 20'000'000)
+        lastTimedHeartbeatNs_ = -1;  // the next tick sends one
+    } else {
+      latencyHistogram_.add(latency);
+    }
+  }
+  stats_.onFrame(lastRxNs_, latency);
   std::copy(raw, raw + schema_.telemetry.size(), working_.raw);
   working_.status = status;
   working_.sequence = frame.header.sequence;
   working_.deviceTime_us = frame.header.timestamp_us;
   working_.lastFrameNs = lastRxNs_;
   ++working_.frames;
-  if (status & kStatusFirmwareWatchdog) ++working_.firmwareWatchdogFrames;
+  const bool tripped = (status & kStatusFirmwareWatchdog) != 0;
+  if (tripped) ++working_.firmwareWatchdogFrames;
+  if (tripped && !lastFrameTripped_) {
+    ++working_.firmwareWatchdogTrips;
+    event("firmware_watchdog", "the firmware reports its watchdog tripped: motor commands zeroed "
+                               "(our commands stopped reaching it)");
+  }
+  lastFrameTripped_ = tripped;
   publish();
   bool notify = false;
   {
@@ -384,24 +576,39 @@ void HostLink::armTick() {
 }
 
 void HostLink::tick() {
-  if (phase_ != Phase::Streaming) return;
   const std::int64_t now = clock_.nowNs();
+  flushReports(now, false);
+  if (phase_ != Phase::Streaming) return;
+  bool sent = false;
   if (commandsIn_.fetch()) {
-    std::uint8_t payload[kMaxPayload];
-    const std::size_t n = schema_.packCommand(commandsIn_.readSlot().raw, payload, sizeof payload);
-    sendFrame(MessageType::Command, payload, n);
-  } else if (lastTxNs_ < 0 || now - lastTxNs_ > 100'000'000) {
-    sendFrame(MessageType::Heartbeat, nullptr, 0);
+    const CommandSnapshot& c = commandsIn_.readSlot();
+    // While the control thread reads Lost: its first command (the link-lost commands) goes out,
+    // the rest are withheld so that the firmware watchdog is not fed by a blind host.
+    if (!c.linkLost || !lostCommandSent_) {
+      lostCommandSent_ = c.linkLost;
+      std::uint8_t payload[kMaxPayload];
+      const std::size_t n = schema_.packCommand(c.raw, payload, sizeof payload);
+      sendFrame(MessageType::Command, payload, n);
+      sent = true;
+    } else {
+      ++working_.commandsWithheld;
+    }
   }
-  if (lastTimedHeartbeatNs_ < 0 || now - lastTimedHeartbeatNs_ > 250'000'000) {
+  if (!sent && (lastTxNs_ < 0 || now - lastTxNs_ > 100'000'000))
+    sendFrame(MessageType::Heartbeat, nullptr, 0);
+  if (lastTimedHeartbeatNs_ < 0 || now - lastTimedHeartbeatNs_ > kTimedHeartbeatNs) {
     lastTimedHeartbeatNs_ = now;
     std::uint8_t payload[4];
     ByteWriter w(payload, sizeof payload);
-    w.u32(hostUs());
+    std::uint32_t t = hostUs();
+    if (t == 0) t = 1;  // 0 marks a free slot
+    sentEchoes_[sentEchoNext_] = t;
+    sentEchoNext_ = (sentEchoNext_ + 1) % (sizeof sentEchoes_ / sizeof sentEchoes_[0]);
+    w.u32(t);
     sendFrame(MessageType::Heartbeat, payload, w.size());
   }
-  if (lastRxNs_ >= 0 && now - lastRxNs_ > static_cast<std::int64_t>(options_.silenceReconnect_s * 1e9))
-    dropConnection("nothing received for " + std::to_string(options_.silenceReconnect_s) + " s");
+  if (lastRxNs_ >= 0 && now - lastRxNs_ > static_cast<std::int64_t>(silence_s_ * 1e9))
+    dropConnection("nothing received for " + secondsText(silence_s_, 1));
 }
 
 void HostLink::dropConnection(const std::string& why) {
@@ -411,11 +618,16 @@ void HostLink::dropConnection(const std::string& why) {
   if (stream_) stream_->close();
   const bool wasUp = working_.linkUp;
   working_.linkUp = false;
+  if (wasUp) ++working_.linkDowns;
   stats_.breakInterval();
   publish();
   phase_ = Phase::Idle;
   lastRxNs_ = -1;
-  event(why + (wasUp ? " (link down)" : "") + "; reconnecting in " + std::to_string(backoff_s_) + " s");
+  const std::string text =
+      why + (wasUp ? " (link down)" : "") + "; reconnecting in " + secondsText(backoff_s_, 2);
+  // A lost link is always reported; failing attempts to get it back are rate-limited.
+  if (wasUp) event("link_lost", text);
+  else report("connect", "link_error", text);
   reconnectTimer_.expires_after(seconds(backoff_s_));
   backoff_s_ = std::min(2.0, backoff_s_ * 2);
   reconnectTimer_.async_wait([this](const error_code& ec) {
@@ -429,16 +641,21 @@ void HostLink::refuse(HandshakeOutcome outcome, const std::string& why) {
   openTimer_.cancel();
   reconnectTimer_.cancel();
   if (stream_) stream_->close();
+  if (working_.linkUp) ++working_.linkDowns;
   working_.linkUp = false;
   publish();
-  event(why);
+  bool first = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (outcome_ == HandshakeOutcome::Pending) {
+    first = outcome_ == HandshakeOutcome::Pending;
+    if (first) {
       outcome_ = outcome;
       outcomeText_ = why;
     }
   }
+  // A refusal of the first handshake is thrown by activate() and printed by the caller: printing
+  // it here too would show every refusal twice.
+  event("link_refused", why, !first);
   changed_.notify_all();
 }
 

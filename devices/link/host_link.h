@@ -4,8 +4,21 @@
 // offset estimated), forwards "initial" values to an emulator, then streams: telemetry into the
 // LinkSnapshot mailbox, the newest CommandSnapshot out every half frame period, heartbeats when
 // idle. On any error or a long silence it closes, reports why, and reconnects with exponential
-// back-off (50 ms doubling to 2 s). A refusal (schema mismatch, wrong rig, "initial" sent to real
-// hardware) is final: no reconnect.
+// back-off (50 ms doubling to 2 s). A refusal (schema mismatch, wrong rig, field counts that
+// differ from the schema, "initial" sent to real hardware) is final: no reconnect.
+//
+// While the control thread writes commands flagged linkLost (its reads return Lost) only the first
+// of them is sent; the rest are withheld (heartbeats go on), so the firmware watchdog trips in a
+// device->host outage as in any other (docs/protocol.md, "Supervision").
+//
+// Error reporting is bounded: each kind of repeated error (decoder errors, wrong-size telemetry,
+// impossible clock echoes, failed connection attempts) is reported once, then as "N more in the
+// last second"; the event log keeps at most kMaxEvents entries. A refusal during the first
+// handshake is not printed here: activate() throws it and the CLI prints it (once).
+//
+// Clock offset: ClockOffsetFilter over the HelloAck and timed heartbeats (every 100 ms); echoes
+// that do not match a time the host sent are rejected and counted. Latency p50/p99 from a
+// signed histogram (negative latency = a wrong offset, kept visible).
 //
 // Thread: construction, start(), stop(), waitFirstHandshake(), events() on the owning thread;
 // everything else on the io_context thread. The owner and the I/O thread share only the
@@ -24,10 +37,13 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/steady_timer.hpp>
 
+#include "devices/link/clock_offset_filter.h"
 #include "devices/link/device_url.h"
 #include "devices/link/link_clock.h"
+#include "devices/link/link_event.h"
 #include "devices/link/link_snapshot.h"
 #include "devices/link/link_stats.h"
+#include "devices/link/signed_histogram.h"
 #include "devices/link/triple_buffer.h"
 #include "devices/protocol/frame_decoder.h"
 #include "devices/protocol/messages.h"
@@ -42,9 +58,11 @@ struct HostLinkOptions {
   /// initial values for an emulator (sent once, on the first connection)
   std::vector<std::pair<std::string, double>> initials;
   bool printEvents = true;      ///< also write events to stderr ("cmglab: device URL: ...")
-  /// close and reconnect when nothing valid arrives for this long while streaming
-  double silenceReconnect_s = 2.0;
+  /// Close and reconnect when nothing valid arrives for this long while streaming; 0: max(1 s,
+  /// 5 x the link watchdog of the negotiated frame period).
+  double silenceReconnect_s = 0.0;
 };
+
 
 enum class HandshakeOutcome {
   Pending,        ///< still trying
@@ -71,8 +89,12 @@ class HostLink {
   /// Owner thread: blocks until the first handshake ends or `timeout_s` elapses; returns the
   /// outcome and, unless Ready, the reason (the last error when still Pending).
   std::pair<HandshakeOutcome, std::string> waitFirstHandshake(double timeout_s);
+  static constexpr std::size_t kMaxEvents = 500;
+
   /// Owner thread: events so far (connects, errors, refusals), oldest first.
   std::vector<std::string> events() const;
+  /// Owner thread: the same with times and types.
+  std::vector<LinkEvent> timedEvents() const;
   /// Owner thread: the device's HelloAck of the latest handshake.
   HelloAckMsg capabilities() const;
 
@@ -92,10 +114,25 @@ class HostLink {
   void armTick();
   void dropConnection(const std::string& why);
   void refuse(HandshakeOutcome outcome, const std::string& why);
-  void publish();
+  void publish(bool quantiles = false);
   void closeAfterStop();
-  void event(const std::string& text);
+  void event(const std::string& type, const std::string& text, bool print = true);
+  /// Rate-limited event of a repeating kind: the first is reported, later ones within a second
+  /// are counted and reported by flushReports() as "N more in the last second".
+  void report(const char* key, const std::string& type, const std::string& text);
+  void flushReports(std::int64_t nowNs, bool all);
+  void reportDecoderErrors();
+  std::string helloTimeoutText() const;
+  void onHeartbeatEcho(const FrameView& frame);
   std::uint32_t hostUs() const noexcept;
+
+  struct RateLimit {
+    const char* key = nullptr;
+    std::string type;
+    std::string lastText;
+    std::int64_t windowStartNs = -1;
+    std::uint64_t suppressed = 0;
+  };
 
   boost::asio::io_context& io_;
   DeviceUrl url_;
@@ -122,9 +159,19 @@ class HostLink {
   int lastSequenceResult_ = 0;
   LinkStats stats_;
   LinkSnapshot working_;
-  std::uint32_t clockOffset_us_ = 0;
-  std::int32_t bestRtt_us_ = INT32_MAX;
+  ClockOffsetFilter clockFilter_;
+  SignedLogHistogram latencyHistogram_;
+  std::int64_t lastQuantilesNs_ = -1;
+  std::uint32_t sentEchoes_[16] = {};  // host times of the timed heartbeats in flight
+  std::size_t sentEchoNext_ = 0;
   std::int64_t lastTimedHeartbeatNs_ = -1;
+  bool lostCommandSent_ = false;
+  double silence_s_ = 2.0;  // silence before a reconnect, from the negotiated period
+  bool lastFrameTripped_ = false;
+  DecoderCounters attemptStart_;   // decoder counters when this connection attempt began
+  std::uint64_t attemptFrames_ = 0;  // valid frames in this attempt
+  DecoderCounters reported_;       // decoder counters last reported
+  std::vector<RateLimit> limits_;
   std::uint32_t helloTime_us_ = 0;
   std::uint16_t txSequence_ = 0;
   std::int64_t lastRxNs_ = -1;
@@ -140,7 +187,8 @@ class HostLink {
   std::string outcomeText_;
   bool stopped_ = false;
   std::string lastError_;
-  std::vector<std::string> events_;
+  std::vector<LinkEvent> events_;
+  std::uint64_t eventsDropped_ = 0;
   HelloAckMsg capabilities_;
 };
 

@@ -1,8 +1,11 @@
 #pragma once
 // Host-side link watchdog: turns the age of the newest valid telemetry frame into a ReadStatus.
 // Ok while age <= staleAge; Stale up to lostAge; Lost beyond it, and whenever the link is down
-// or no frame has arrived yet. Defaults derive from the frame period (docs/protocol.md):
-// stale = 2.5 periods, lost (watchdog) = max(20 periods, 100 ms).
+// or no frame has arrived yet. Defaults derive from the frame period the device negotiated in
+// HelloAck (docs/protocol.md): stale = 2.5 periods, lost (watchdog) = max(20 periods, 250 ms).
+// The floor is a trade-off: a shorter watchdog sees a device->host outage sooner (the rig runs
+// on commands computed from stale readings for up to this long), a longer one survives the
+// scheduling stalls of a loaded host (100 ms aborted about 1 run in 15 at 1 kHz on 2 cores).
 //
 // Thread: any; a pure function of its arguments (times come from an injected LinkClock).
 
@@ -14,6 +17,7 @@
 namespace cmg::devices {
 
 struct WatchdogTimes {
+  static constexpr double kMinLost_s = 0.25;  ///< floor of the default watchdog
   std::int64_t staleNs = 0;
   std::int64_t lostNs = 0;
 
@@ -22,7 +26,7 @@ struct WatchdogTimes {
                                  double lost_s = 0.0) noexcept {
     WatchdogTimes w;
     const double stale = stale_s > 0.0 ? stale_s : 2.5 * framePeriod_s;
-    const double lost = lost_s > 0.0 ? lost_s : std::max(20.0 * framePeriod_s, 0.1);
+    const double lost = lost_s > 0.0 ? lost_s : std::max(20.0 * framePeriod_s, kMinLost_s);
     w.staleNs = static_cast<std::int64_t>(stale * 1e9);
     w.lostNs = static_cast<std::int64_t>(std::max(lost, stale) * 1e9);
     return w;

@@ -1,5 +1,9 @@
 #include "devices/transport/serial_stream.h"
 
+#include <sys/ioctl.h>
+
+#include <cerrno>
+
 #include <boost/asio/post.hpp>
 #include <boost/asio/write.hpp>
 
@@ -14,6 +18,10 @@ SerialStream::SerialStream(asio::io_context& io, const DeviceUrl& url)
 void SerialStream::asyncOpen(OpenHandler done) {
   error_code ec;
   port_.open(url_.path, ec);
+  // Exclusive: a second program (a terminal, another cmglab) opening the same port would steal
+  // bytes from the frame stream. Later opens by anyone but root then fail with EBUSY.
+  if (!ec && ::ioctl(port_.native_handle(), TIOCEXCL) != 0)
+    ec = error_code(errno, boost::system::system_category());
   using SP = asio::serial_port_base;
   if (!ec) port_.set_option(SP::baud_rate(url_.baud), ec);
   if (!ec) port_.set_option(SP::character_size(url_.characterSize), ec);
@@ -53,6 +61,17 @@ void SerialStream::asyncWrite(const std::uint8_t* buf, std::size_t size, IoHandl
 void SerialStream::close() noexcept {
   error_code ignored;  // closing a closed port is not an error worth reporting
   port_.close(ignored);
+}
+
+std::string serialOpenErrorHint(const boost::system::error_code& ec) {
+  if (ec == boost::system::errc::permission_denied)
+    return " — add yourself to the dialout group (sudo usermod -aG dialout $USER, then log in "
+           "again) or ask for access to the port";
+  if (ec == boost::system::errc::device_or_resource_busy)
+    return " — the port is in use by another program (cmglab opens serial ports exclusively)";
+  if (ec == boost::system::errc::no_such_file_or_directory)
+    return " — no such port (see 'cmglab devices' for the ports present)";
+  return "";
 }
 
 std::string SerialStream::describe() const {

@@ -1,6 +1,7 @@
 #pragma once
 // Serial port stream (ByteStream) with the line settings of the device URL: baud, character size,
-// parity, stop bits, flow control. Works on a pty slave as well (cmglab-rig --pty).
+// parity, stop bits, flow control (never XON/XOFF: device_url.h). Opened exclusively (TIOCEXCL).
+// Works on a pty slave as well (cmglab-rig --pty).
 // Thread: the io_context's thread.
 
 #include <boost/asio/serial_port.hpp>
@@ -9,6 +10,10 @@
 #include "devices/transport/byte_stream.h"
 
 namespace cmg::devices {
+
+/// Advice appended to a failed open of a serial port: EACCES -> the dialout group, EBUSY -> in
+/// use (ports are opened with TIOCEXCL), ENOENT -> `cmglab devices`; "" otherwise.
+std::string serialOpenErrorHint(const boost::system::error_code& ec);
 
 class SerialStream final : public ByteStream {
  public:
