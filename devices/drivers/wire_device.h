@@ -129,7 +129,7 @@ class WireDevice final : public core::Device {
     double start = 0.0, end = -1.0;  // run time; end < 0: still stale
     bool endedLost = false;
   };
-  static constexpr std::size_t kMaxStaleEpisodes = 64;
+  static constexpr std::size_t kMaxStaleEpisodes = 16;
   StaleEpisode stale_[kMaxStaleEpisodes];
   std::size_t staleCount_ = 0;      // episodes recorded
   std::uint64_t staleEpisodes_ = 0; // episodes in total

@@ -58,11 +58,11 @@ TEST(DevicesTripleBuffer, ConcurrentValuesAreNeverTornAndNeverGoBack) {
 }
 
 TEST(DevicesWatchdog, DefaultsDeriveFromTheFramePeriod) {
-  const auto w = WatchdogTimes::forPeriod(0.01);
-  EXPECT_EQ(w.staleNs, 25'000'000);
-  EXPECT_EQ(w.lostNs, 200'000'000);
+  const auto w = WatchdogTimes::forPeriod(0.02);
+  EXPECT_EQ(w.staleNs, 50'000'000);
+  EXPECT_EQ(w.lostNs, 400'000'000) << "20 frame periods";
   const auto fast = WatchdogTimes::forPeriod(0.001);
-  EXPECT_EQ(fast.lostNs, 100'000'000) << "never below 100 ms";
+  EXPECT_EQ(fast.lostNs, 250'000'000) << "never below 250 ms";
   const auto set = WatchdogTimes::forPeriod(0.01, 0.005, 0.3);
   EXPECT_EQ(set.staleNs, 5'000'000);
   EXPECT_EQ(set.lostNs, 300'000'000);
@@ -70,7 +70,7 @@ TEST(DevicesWatchdog, DefaultsDeriveFromTheFramePeriod) {
 
 TEST(DevicesWatchdog, StatusFollowsAgeOnAnInjectedClock) {
   ManualLinkClock clock(1'000'000'000);
-  const auto w = WatchdogTimes::forPeriod(0.01);  // stale 25 ms, lost 200 ms
+  const auto w = WatchdogTimes::forPeriod(0.01, 0.0, 0.2);  // stale 25 ms, lost 200 ms
   const std::int64_t frame = clock.nowNs();
   EXPECT_EQ(linkStatus(w, true, frame, clock.nowNs()), core::ReadStatus::Ok);
   clock.advance(25'000'000);
