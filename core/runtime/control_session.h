@@ -24,6 +24,9 @@
 // SensorOutOfRange (or escalates a stop in progress) and the commands go to motors off at once;
 // so does escalateStop() (the control loop's stop bound, a second STOP). With motors off and the
 // link up the safe state is reached in that tick (SafeStateReached a = 2).
+// The safe state is observed (a = 0) only on a tick that read Ok: never from stale readings.
+// A device reporting that its own failsafe tripped (Device::failsafeTripped) latches
+// FaultCode::FirmwareWatchdog.
 //
 // Thread: construct, configure(), setInitial(), loadSequence(), activate() on the owner thread.
 // tick(), applyParameter(), requestStop(), startSequence(), pauseSequence(), skipStep(),

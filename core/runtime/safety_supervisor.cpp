@@ -28,6 +28,7 @@ const char* toString(FaultCode code) {
     case FaultCode::StopTimeout: return "stop_timeout";
     case FaultCode::StopEscalated: return "stop_escalated";
     case FaultCode::SensorOutOfRange: return "sensor_out_of_range";
+    case FaultCode::FirmwareWatchdog: return "firmware_watchdog";
   }
   return "?";
 }

@@ -52,6 +52,7 @@ enum class FaultCode : std::uint8_t {
   /// A sensor reading beyond its physical range (physical_ranges.h): the measurement cannot be
   /// trusted, so no closed-loop stop either — motors off at once.
   SensorOutOfRange = 9,
+  FirmwareWatchdog = 10,  ///< the device reports that its own watchdog zeroed the actuators
 };
 const char* toString(FaultCode code);
 
