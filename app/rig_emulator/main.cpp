@@ -1,5 +1,5 @@
 // cmglab-rig: a rig's simulated plant behind the real wire protocol, in real time, for testing the
-// host drivers without hardware (docs/protocol.md, "Emulator").
+// host drivers without hardware (docs/protocol.md, "Emulator" and "One controlling host").
 //
 //   cmglab-rig --rig ecp750 --listen tcp://127.0.0.1:0      prints "listening on tcp://127.0.0.1:PORT"
 //   cmglab-rig --rig ecp750 --pty                           prints "listening on serial:///dev/pts/N"
@@ -7,11 +7,15 @@
 //                    --disconnect-after S --seed N
 //
 // stdout: the "listening on URL" line first (flushed), and on exit one JSON line of counters
-// ({"emulator": {...}}). stderr: events. Exit status 0, or 2 on bad input.
+// ({"emulator": {...}}). stderr: events, each line prefixed "cmglab-rig: " once. Exit status 0,
+// or 2 for every usage error (a bad or missing option, a value out of range, a port in use) with
+// one line naming the option and value. Nothing a host does over the link ends the process.
 
 #include <csignal>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <string>
 
 #include <CLI/CLI.hpp>
 #include <boost/asio/io_context.hpp>
@@ -23,8 +27,30 @@
 #include "devices/emulator/emulator_server.h"
 #include "devices/emulator/rig_emulator.h"
 
+namespace {
+
+void printError(const std::string& text) { std::fprintf(stderr, "cmglab-rig: %s\n", text.c_str()); }
+
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+/// Throws InputError "OPTION VALUE: must be ..." unless lo <= v <= hi (NaN never is).
+void requireRange(const char* option, double v, double lo, double hi, const char* what) {
+  if (!(v >= lo && v <= hi))
+    throw cmg::core::InputError(std::string(option) + " " + num(v) + ": must be " + what);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace cmg;
+  // A host that goes away mid-write must cost a connection, not the process: sockets are written
+  // with MSG_NOSIGNAL, and SIGPIPE is ignored for everything else (a closed stdout pipe).
+  std::signal(SIGPIPE, SIG_IGN);
+
   CLI::App app{"cmglab-rig: rig emulator speaking the cmglab wire protocol"};
   std::string rigName;
   std::string listen = "tcp://127.0.0.1:0";
@@ -37,8 +63,10 @@ int main(int argc, char** argv) {
   app.add_option("--rig", rigName, "rig to emulate (ecp750, gyrobike, picosat)")->required();
   app.add_option("--listen", listen, "tcp://ADDR:PORT to listen on (PORT 0: ephemeral)");
   app.add_flag("--pty", pty, "serve a pseudo-terminal instead of TCP");
-  app.add_option("--period", period_ms, "frame period in ms (default: the host's control period)");
-  app.add_option("--watchdog", watchdog_ms, "firmware watchdog on commands, ms");
+  auto* periodOption =
+      app.add_option("--period", period_ms,
+                     "frame period in ms, 0.5 to 100 (default: the host's control period)");
+  app.add_option("--watchdog", watchdog_ms, "firmware watchdog on commands, ms (1 to 60000)");
   app.add_option("--drop", server.faults.drop, "probability of dropping each outgoing frame");
   app.add_option("--corrupt", server.faults.corrupt, "probability of corrupting each outgoing frame");
   app.add_option("--delay", delay_ms, "delay of each outgoing frame, ms");
@@ -55,13 +83,40 @@ int main(int argc, char** argv) {
                "do not advertise the emulator capability (the host then refuses \"initial\")");
   app.add_option("--set", sets, "NAME=VALUE parameter of the rig file (plant, device.*)");
   app.add_flag("--quiet", quiet, "no event lines on stderr");
-  CLI11_PARSE(app, argc, argv);
 
   try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // CLI11's own exit codes (106 for a missing option, ...) are not this program's contract.
+    printError(std::string(e.what()) + " (see --help)");
+    return 2;
+  }
+
+  try {
+    // Every number is checked here, before anything runs, with the option's own name.
+    requireRange("--duration", server.duration_s, 0.0, 1e9, "a number of seconds >= 0 (0: until signalled)");
+    if (periodOption->count() > 0)
+      requireRange("--period", period_ms, devices::RigEmulator::kMinFramePeriod_s * 1e3,
+                   devices::RigEmulator::kMaxFramePeriod_s * 1e3,
+                   "in [0.5, 100] ms (leave it out to follow the host's period)");
+    requireRange("--watchdog", watchdog_ms, 1.0, 60000.0, "in [1, 60000] ms");
+    requireRange("--drop", server.faults.drop, 0.0, 1.0, "a probability in [0, 1]");
+    requireRange("--corrupt", server.faults.corrupt, 0.0, 1.0, "a probability in [0, 1]");
+    requireRange("--delay", delay_ms, 0.0, 10000.0, "in [0, 10000] ms");
+    requireRange("--jitter", jitter_ms, 0.0, 10000.0, "in [0, 10000] ms");
+    requireRange("--outage-every", server.faults.outageEvery_s, 0.0, 1e6, "in [0, 1e6] s (0: none)");
+    requireRange("--outage-for", server.faults.outageFor_s, 0.0, 1e6, "in [0, 1e6] s");
+    requireRange("--disconnect-after", server.faults.disconnectAfter_s, 0.0, 1e6,
+                 "in [0, 1e6] s (0: never)");
+
     auto rig = core::makeRig(rigName);
     core::ParameterRegistry params = core::loadRigParameters(rigName);
     for (const auto& s : sets) params.applyAssignment(s);
-    config.framePeriod_s = period_ms * 1e-3;
+    config.framePeriod_s = periodOption->count() > 0 ? period_ms * 1e-3 : 0.0;
     config.watchdog_s = watchdog_ms * 1e-3;
     config.firmware = std::string("cmglab-rig ") + CMGLAB_VERSION;
     server.listen = pty ? "pty" : listen;
@@ -70,7 +125,7 @@ int main(int argc, char** argv) {
     server.faults.validate();
 
     auto log = [quiet](const std::string& text) {
-      if (!quiet) std::fprintf(stderr, "cmglab-rig: %s\n", text.c_str());
+      if (!quiet) printError(text);
     };
     devices::RigEmulator emulator(*rig, params, config);
     emulator.setLog(log);
@@ -78,13 +133,26 @@ int main(int argc, char** argv) {
     boost::asio::signal_set signals(io, SIGINT, SIGTERM);
     server.onStopped = [&signals] { signals.cancel(); };
     devices::EmulatorServer srv(io, emulator, server, log);
+    if (devices::EmulatorServer::listensBeyondLoopback(server.listen))
+      printError("warning: " + server.listen +
+                 " is not a loopback address: anyone who can reach it on the network can "
+                 "connect and control the rig (one host at a time)");
     const std::string url = srv.start();
     std::printf("cmglab-rig: rig %s listening on %s\n", rigName.c_str(), url.c_str());
     std::fflush(stdout);
     signals.async_wait([&](const boost::system::error_code& ec, int) {
       if (!ec) srv.stop();
     });
-    io.run();
+    // Handlers catch what a host can cause; anything that still escapes one is reported and the
+    // emulator goes on serving rather than dying under a running experiment.
+    for (;;) {
+      try {
+        io.run();
+        break;
+      } catch (const std::exception& e) {
+        printError(std::string("internal error (continuing): ") + e.what());
+      }
+    }
 
     const auto& c = emulator.counters();
     const auto& d = emulator.decoderCounters();
@@ -95,11 +163,14 @@ int main(int argc, char** argv) {
     j["telemetry_sent"] = c.telemetrySent;
     j["commands_received"] = c.commandsReceived;
     j["hellos_refused"] = c.hellosRefused;
+    j["initials_refused"] = c.initialsRefused;
     j["watchdog_trips"] = c.watchdogTrips;
     j["watchdog_tripped"] = emulator.watchdogTripped();
     j["watchdog_trip_times"] = emulator.tripTimes();
     j["held_commands"] = emulator.heldCommands();
     j["plant_time"] = emulator.plantTime_s();
+    j["frame_period_s"] = emulator.framePeriod_s();
+    j["substeps_per_frame"] = emulator.substepsPerFrame();
     j["rx_frames"] = d.frames;
     j["rx_crc_errors"] = d.crcErrors;
     j["rx_resyncs"] = d.resyncs;
@@ -108,13 +179,19 @@ int main(int argc, char** argv) {
     j["outage_frames"] = f.outageFrames;
     j["connections"] = srv.connections();
     j["disconnects"] = srv.disconnects();
+    j["refused_busy"] = srv.refusedBusy();
+    j["takeovers"] = srv.takeovers();
+    j["sessions_ended"] = srv.sessionsEnded();
     std::cout << nlohmann::json{{"emulator", j}}.dump() << std::endl;
     return 0;
   } catch (const core::InputError& e) {
-    std::fprintf(stderr, "cmglab-rig: %s\n", e.what());
+    printError(e.what());
     return 2;
   } catch (const core::ConfigError& e) {
-    std::fprintf(stderr, "cmglab-rig: %s\n", e.what());
+    printError(e.what());
     return 2;
+  } catch (const std::exception& e) {
+    printError(e.what());
+    return 1;
   }
 }

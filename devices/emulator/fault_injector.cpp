@@ -11,7 +11,7 @@ namespace cmg::devices {
 void FaultOptions::validate() const {
   auto check = [](const char* name, double v, double lo, double hi) {
     if (!(v >= lo && v <= hi))
-      throw core::InputError(std::string("cmglab-rig: ") + name + " " + std::to_string(v) +
+      throw core::InputError(std::string(name) + " " + std::to_string(v) +
                              " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   };
   check("--drop", drop, 0.0, 1.0);
@@ -22,7 +22,7 @@ void FaultOptions::validate() const {
   check("--outage-for (s)", outageFor_s, 0.0, 1e6);
   check("--disconnect-after (s)", disconnectAfter_s, 0.0, 1e6);
   if (outageEvery_s > 0.0 && outageFor_s >= outageEvery_s)
-    throw core::InputError("cmglab-rig: --outage-for " + std::to_string(outageFor_s) +
+    throw core::InputError("--outage-for " + std::to_string(outageFor_s) +
                            " must be shorter than --outage-every " + std::to_string(outageEvery_s));
 }
 

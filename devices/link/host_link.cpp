@@ -8,6 +8,7 @@
 
 #include <boost/asio/post.hpp>
 
+#include "core/common/display_text.h"
 #include "devices/protocol/byte_io.h"
 
 namespace cmg::devices {
@@ -189,10 +190,12 @@ void HostLink::onFrame(const FrameView& frame) {
     case MessageType::Reject: {
       RejectMsg r;
       if (!decodeReject(frame.payload, frame.payloadSize, r)) r.reason = "(malformed reject)";
-      std::string why = "device refused the connection: " + r.reason;
+      // Device-supplied text is shown escaped and bounded (no terminal injection).
+      const std::string reason = core::displayText(r.reason);
+      std::string why = "device refused the connection: " + reason;
       if (r.code == RejectCode::SchemaMismatch)
         why = "firmware refused hello: schema hash mismatch (host " + hex32(schemaHash_) +
-              ", firmware " + hex32(r.deviceSchemaHash) + "): " + r.reason;
+              ", firmware " + hex32(r.deviceSchemaHash) + "): " + reason;
       refuse(HandshakeOutcome::Refused, why);
       break;
     }
@@ -203,7 +206,8 @@ void HostLink::onFrame(const FrameView& frame) {
         const auto& [name, value] = options_.initials.at(std::min<std::size_t>(
             a.requestId, options_.initials.size() - 1));
         refuse(HandshakeOutcome::InputRefused, "emulator refused initial value " + name + " = " +
-                                                   std::to_string(value) + ": " + a.reason);
+                                                   std::to_string(value) + ": " +
+                                                   core::displayText(a.reason));
         break;
       }
       if (--pendingAcks_ == 0) sendStart();
@@ -243,20 +247,21 @@ void HostLink::onHelloAck(const FrameView& frame) {
   }
   if (ack.schemaHash != schemaHash_)
     return refuse(HandshakeOutcome::Refused,
-                  "firmware '" + ack.firmware + "' has schema hash " + hex32(ack.schemaHash) +
+                  "firmware '" + core::displayText(ack.firmware) + "' has schema hash " + hex32(ack.schemaHash) +
                       " but this host speaks " + hex32(schemaHash_) + " for rig '" + schema_.rig +
                       "' (protocol " + std::to_string(kProtocolVersion) +
                       "): payload layouts differ, refusing the device");
   if (ack.rig != schema_.rig)
     return refuse(HandshakeOutcome::Refused,
-                  "firmware is for rig '" + ack.rig + "', not '" + schema_.rig + "'");
+                  "firmware is for rig '" + core::displayText(ack.rig) + "', not '" + schema_.rig + "'");
   // NTP-style offset: the device stamped its clock roughly half-way through the round trip.
   const std::int32_t rtt = static_cast<std::int32_t>(now - ack.echoHostTime_us);
   const std::uint32_t mid = ack.echoHostTime_us + static_cast<std::uint32_t>(rtt / 2);
   clockOffset_us_ = ack.deviceTime_us - mid;
   bestRtt_us_ = rtt >= 0 ? rtt : INT32_MAX;
   if (ack.framePeriod_us > 0) stats_.setPeriod(ack.framePeriod_us * 1e-6);
-  event("connected (" + stream_->describe() + ", firmware '" + ack.firmware + "', schema " +
+  event("connected (" + stream_->describe() + ", firmware '" + core::displayText(ack.firmware) +
+        "', schema " +
         hex32(ack.schemaHash) + ", frame period " + std::to_string(ack.framePeriod_us) +
         " us, round trip " + std::to_string(rtt) + " us)");
 
@@ -267,7 +272,8 @@ void HostLink::onHelloAck(const FrameView& frame) {
         list += (list.empty() ? "" : ", ") + name + "=" + std::to_string(value);
       return refuse(HandshakeOutcome::InputRefused,
                     "initial values (" + list + ") need the simulation or cmglab-rig; firmware '" +
-                        ack.firmware + "' is real hardware and cannot be set to a state: "
+                        core::displayText(ack.firmware) +
+                        "' is real hardware and cannot be set to a state: "
                         "position the rig by hand and drop the sequence's \"initial\" block");
     }
     phase_ = Phase::AwaitInitialAcks;

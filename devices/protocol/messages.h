@@ -45,6 +45,7 @@ enum class RejectCode : std::uint8_t {
   WrongRig = 2,
   ProtocolVersion = 3,
   NotEmulator = 4,
+  Busy = 5,  ///< another host controls the device (docs/protocol.md, "One controlling host")
   Other = 255,
 };
 

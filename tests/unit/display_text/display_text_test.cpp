@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <ostream>
 #include <string>
 
 #include "core/common/display_text.h"
@@ -17,6 +18,9 @@ struct Case {
   std::string raw;
   std::string shown;
 };
+
+// ctest shows the case's name, not a byte dump of it.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
 class DisplayText : public ::testing::TestWithParam<Case> {};
 
