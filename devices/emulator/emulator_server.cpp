@@ -207,6 +207,9 @@ std::string EmulatorServer::start() {
       if (!ec) acceptor_->listen(asio::socket_base::max_listen_connections, ec);
       if (ec != asio::error::address_in_use || reuse || !onlyTimeWaitOn(where.port)) break;
     }
+    // Set now, after the strict bind: accepted connections inherit the flag, so the TIME_WAIT
+    // they leave behind does not block the retry above when the emulator is restarted.
+    if (!ec) acceptor_->set_option(asio::ip::tcp::acceptor::reuse_address(true), ec);
     if (ec == asio::error::address_in_use)
       throw core::ConfigError("cannot listen on " + options_.listen +
                               ": address in use (another program holds port " +

@@ -167,7 +167,9 @@ TEST_P(EmulatorDeviceText, IsPrintedEscapedAndBoundedByCmglab) {
   EXPECT_LE(longestRun(out, 'A'), 64u) << "device text longer than 64 characters: " << out;
   const std::string s = slurp(summary);
   EXPECT_EQ(s.find('\x1b'), std::string::npos) << s;
-  if (!s.empty()) EXPECT_FALSE(readJson(summary).empty()) << "the summary is valid JSON: " << s;
+  if (!s.empty()) {
+    EXPECT_FALSE(readJson(summary).empty()) << "the summary is valid JSON: " << s;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(

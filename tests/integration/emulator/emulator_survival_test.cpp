@@ -198,7 +198,9 @@ TEST(EmulatorSurvival, InitialValuesOutsideTheTwinsRangeAreRefused) {
     ASSERT_TRUE(devices::decodeSetInitialAck(f->payload.data(), f->payload.size(), a));
     EXPECT_EQ(a.requestId, id);
     EXPECT_EQ(a.accepted != 0, k.accepted) << k.signal << " = " << k.value << ": " << a.reason;
-    if (!k.accepted) EXPECT_NE(a.reason.find(k.signal), std::string::npos) << a.reason;
+    if (!k.accepted) {
+      EXPECT_NE(a.reason.find(k.signal), std::string::npos) << a.reason;
+    }
     ++id;
   }
   EXPECT_TRUE(rig.alive());

@@ -121,11 +121,17 @@ struct Occupier {
   }
 };
 
-class EmulatorPortInUse : public ::testing::TestWithParam<std::pair<const char*, bool>> {};
+struct Holder {
+  const char* name;
+  bool anyAddress;
+  bool reuse;
+};
+void PrintTo(const Holder& h, std::ostream* os) { *os << h.name; }
+
+class EmulatorPortInUse : public ::testing::TestWithParam<Holder> {};
 
 TEST_P(EmulatorPortInUse, IsExitStatus2AddressInUse) {
-  const bool anyAddress = std::string(GetParam().first) == "AnyAddress";
-  Occupier taken(anyAddress ? INADDR_ANY : INADDR_LOOPBACK, GetParam().second);
+  Occupier taken(GetParam().anyAddress ? INADDR_ANY : INADDR_LOOPBACK, GetParam().reuse);
   ASSERT_GT(taken.port, 0);
   const Outcome o = runRig({"--rig", "ecp750", "--listen",
                             "tcp://127.0.0.1:" + std::to_string(taken.port), "--duration", "1"},
@@ -137,12 +143,12 @@ TEST_P(EmulatorPortInUse, IsExitStatus2AddressInUse) {
 }
 
 INSTANTIATE_TEST_SUITE_P(
-    Occupied, EmulatorPortInUse,
-    ::testing::Values(std::make_pair("Loopback", false), std::make_pair("Loopback", true),
-                      std::make_pair("AnyAddress", false), std::make_pair("AnyAddress", true)),
-    [](const ::testing::TestParamInfo<std::pair<const char*, bool>>& info) {
-      return std::string("By") + info.param.first + (info.param.second ? "WithReuseAddr" : "");
-    });
+    Listening, EmulatorPortInUse,
+    ::testing::Values(Holder{"ByLoopback", false, false},
+                      Holder{"ByLoopbackWithReuseAddr", false, true},
+                      Holder{"ByAnyAddress", true, false},
+                      Holder{"ByAnyAddressWithReuseAddr", true, true}),
+    [](const ::testing::TestParamInfo<Holder>& info) { return std::string(info.param.name); });
 
 TEST(EmulatorPortInUse, BoundWithReuseAddrButNotYetListeningIsExitStatus2AddressInUse) {
   // Another program reserved the port (bind with SO_REUSEADDR, listen to follow): before, the
