@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include "core/common/json_locator.h"
 #include "core/common/resource_paths.h"
+#include "core/rigs/rig_catalog.h"
 #include "core/runtime/headless_run.h"
 
 namespace cmg::core {
@@ -55,6 +57,28 @@ TEST(Ecp750Robustness, RunsAtTheEcpServoRateWithoutRaisingSubsteps) {
   const double eta = out.summary["final"]["q4"].get<double>();
   const double etaRef = ref.summary["final"]["q4"].get<double>();
   EXPECT_NEAR(eta, etaRef, 0.1 * std::fabs(etaRef));
+}
+
+TEST(Ecp750Robustness, ThePaperLikeFrictionSetReproducesTableIIsSecondLoop) {
+  // resources/parameter-sets/ecp750-paper-like-friction.json, as the GUI's "Load set" reads it
+  // ({ "rig", "parameters": { name: value } }), validated all-or-nothing by the registry.
+  const nlohmann::json doc =
+      readJsonFile(resourceDir() + "/parameter-sets/ecp750-paper-like-friction.json");
+  ASSERT_EQ(doc.at("rig"), "ecp750");
+  ParameterRegistry params = loadRigParameters("ecp750");
+  EXPECT_NO_THROW(params.applyValuesJson(doc.at("parameters"), "paper-like friction"));
+  std::vector<std::string> sets;
+  for (const auto& [name, value] : doc.at("parameters").items()) {
+    sets.push_back(name + "=" + value.dump());
+  }
+  RunOptions o;
+  o.rig = "ecp750";
+  o.sequenceFile = resourceDir() + "/validation/ecp750-two-loops.json";
+  o.sets = sets;
+  const RunOutcome out = runHeadless(o);
+  ASSERT_EQ(out.exitCode, 0) << out.summary["checks"].dump(1);
+  // Table II: the second loop is planned with a2 = -13.825 rad.
+  EXPECT_NEAR(out.summary["final"]["gp.a"].get<double>(), -13.825, 0.02);
 }
 
 }  // namespace
