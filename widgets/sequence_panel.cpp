@@ -92,11 +92,12 @@ SequencePanel::SequencePanel(QWidget* parent) : QWidget(parent) {
   auto* top = new QHBoxLayout;
   top->addWidget(presets_, 1);
   top->addWidget(open_);
-  auto* buttons = new QHBoxLayout;
-  buttons->addWidget(start_);
-  buttons->addWidget(pause_);
-  buttons->addWidget(step_);
-  buttons->addWidget(abort_);
+  // Two rows of two: the panel fits a laptop's narrow dock without hiding Abort to the right.
+  auto* buttons = new QGridLayout;
+  buttons->addWidget(start_, 0, 0);
+  buttons->addWidget(pause_, 0, 1);
+  buttons->addWidget(step_, 1, 0);
+  buttons->addWidget(abort_, 1, 1);
   auto* box = new QVBoxLayout(this);
   box->setContentsMargins(2, 2, 2, 2);
   // The run controls right under the picker: on a small screen the dock scrolls, and Start must

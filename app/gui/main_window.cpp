@@ -189,8 +189,12 @@ MainWindow::~MainWindow() {
 void MainWindow::resetLayout() {
   const QScreen* screen = this->screen() ? this->screen() : QGuiApplication::primaryScreen();
   if (isMaximized() || isFullScreen()) showNormal();
-  if (screen) setGeometry(initialGeometry(screen->availableGeometry()));
+  if (!screen) return;
+  // Size first (the dock proportions follow the window size), then the docks, then the size
+  // again: re-docking a floating panel can have grown the window past the screen meanwhile.
+  setGeometry(initialGeometry(screen->availableGeometry()));
   applyDefaultLayout();
+  setGeometry(initialGeometry(screen->availableGeometry()));
 }
 
 void MainWindow::applyDefaultLayout() {
@@ -273,6 +277,9 @@ QDockWidget* MainWindow::addDock(const QString& title, const QString& name, QWid
   scroll->setWidget(panel);
   scroll->setWidgetResizable(true);
   scroll->setFrameShape(QFrame::NoFrame);
+  // A low floor (the default layout gives each dock more): on a 1280×720 screen the window's
+  // minimum height must leave room for the charts' and the window frame's.
+  scroll->setMinimumHeight(48);
   dock->setWidget(scroll);
   addDockWidget(area, dock);
   return dock;

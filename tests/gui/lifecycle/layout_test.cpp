@@ -66,6 +66,8 @@ void LayoutTest::firstStartFitsTheScreenWithStopStatusAndAbortInSight() {
   QTest::qWait(200);
   const QRect screen = w->screen()->availableGeometry();
   qInfo() << "screen" << screen << "window" << w->frameGeometry() << "minimum" << w->minimumSizeHint();
+  for (auto* d : w->findChildren<QDockWidget*>()) qInfo() << d->objectName() << d->minimumSizeHint() << d->geometry();
+  qInfo() << "central" << w->centralWidget()->minimumSizeHint() << w->centralWidget()->geometry();
   QVERIFY2(screen.contains(w->frameGeometry()), "the main window's frame lies outside the screen");
   QVERIFY(wholeInside(w->stopPanel()->stopButton(), screen));
   QVERIFY(wholeInside(w->statusBar(), screen));
@@ -126,7 +128,9 @@ void LayoutTest::resetLayoutDocksEveryPanelAgainAndFits() {
     }
   QVERIFY(safety->isVisible());
   const QRect screen = w->screen()->availableGeometry();
-  QVERIFY(screen.contains(w->frameGeometry()));
+  QVERIFY2(screen.contains(w->frameGeometry()),
+           qPrintable(QString("frame %1,%2 %3x%4").arg(w->frameGeometry().x()).arg(w->frameGeometry().y())
+                          .arg(w->frameGeometry().width()).arg(w->frameGeometry().height())));
   QVERIFY(w->width() > screen.width() * 3 / 4);
   QVERIFY(wholeInside(w->stopPanel()->stopButton(), screen));
 }

@@ -41,10 +41,10 @@ QString runsPanelStatus(widgets::RunsPanel* runs, const QString& dir) {
 
 /// Chooses `rig` in the toolbar's rig box with the keyboard (each arrow press is a user choice).
 void chooseRig(QComboBox* box, const QString& rig) {
+  // One arrow press per step: a refused switch puts the combo back, and is not pressed again.
   box->setFocus();
-  const int target = box->findText(rig);
-  while (box->currentIndex() < target) QTest::keyClick(box, Qt::Key_Down);
-  while (box->currentIndex() > target) QTest::keyClick(box, Qt::Key_Up);
+  const int steps = box->findText(rig) - box->currentIndex();
+  for (int i = 0; i < std::abs(steps); ++i) QTest::keyClick(box, steps > 0 ? Qt::Key_Down : Qt::Key_Up);
 }
 }  // namespace
 
