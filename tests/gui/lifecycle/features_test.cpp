@@ -169,6 +169,9 @@ void FeaturesTest::runMenuKeysDriveARunAndHelpShowsShortcutsAndAbout() {
   QVERIFY(w_->runAction("stop")->text().endsWith("\tEsc"));
   QVERIFY(w_->runAction("reset")->text().contains("Reset fault"));
 
+  // Shortcuts go to the active window, as on a desktop.
+  w_->activateWindow();
+  QVERIFY(QTest::qWaitForWindowActive(w_.get()));
   QWidget* focus = w_->sequencePanel()->stepTree();
   focus->setFocus();
   QTRY_VERIFY(w_->runAction("start")->isEnabled());
