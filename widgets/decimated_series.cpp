@@ -25,6 +25,15 @@ void DecimatedSeries::update(double t0, double t1, int pixels) {
   if (first > 0) --first;
   std::size_t last = buffer_->lowerBound(b1);  // first sample >= b1, kept as the right edge
   if (last >= n) last = n - 1;
+  if (std::isfinite(dataEnd_)) {
+    // The newest sample at or before the data end (a frozen view shows nothing newer).
+    const std::size_t after = buffer_->lowerBound(std::nextafter(dataEnd_, INFINITY));
+    if (after == 0) {
+      bounds_ = QRectF();
+      return;
+    }
+    last = std::min(last, after - 1);
+  }
   if (last < first) {
     bounds_ = QRectF();
     return;

@@ -12,6 +12,7 @@
 // Units: x is run time in s, y the channel's SI value. Thread: GUI thread only. The buffer must
 // outlive the series (the owner — a StripChart or XyPlot — guarantees it).
 
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -33,6 +34,9 @@ class DecimatedSeries : public QwtSeriesData<QPointF> {
   Mode mode() const { return mode_; }
   /// Time offset added to x (overlaying a recorded run on the live time axis), s.
   void setTimeOffset(double offset_s) { offset_ = offset_s; }
+  /// Samples newer than `t` (buffer time, s) are left out: a frozen chart keeps showing the
+  /// data it had when it was frozen while the buffer keeps recording. +inf (default): none.
+  void setDataEnd(double t) { dataEnd_ = t; }
   std::size_t channel() const { return channel_; }
   const TelemetryBuffer* buffer() const { return buffer_; }
 
@@ -54,6 +58,7 @@ class DecimatedSeries : public QwtSeriesData<QPointF> {
   std::size_t channel_;
   Mode mode_ = Mode::MinMax;
   double offset_ = 0.0;
+  double dataEnd_ = INFINITY;
   bool decimated_ = false;
   std::size_t first_ = 0;  ///< raw window [first_, first_ + count_) when not decimated
   std::size_t count_ = 0;

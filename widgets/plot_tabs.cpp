@@ -4,6 +4,13 @@
 #include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QImage>
+#include <QPainter>
+#include <QRegularExpression>
+#include <QSettings>
+#include <QSvgGenerator>
+#include <qwt_plot_canvas.h>
+#include <qwt_plot_renderer.h>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QMessageBox>
@@ -12,6 +19,7 @@
 #include <QTabWidget>
 #include <QVBoxLayout>
 
+#include "widgets/envelope_panel.h"
 #include "widgets/strip_chart.h"
 #include "widgets/xy_plot.h"
 
@@ -28,7 +36,7 @@ PlotTabs::PlotTabs(QWidget* parent) : QWidget(parent) {
   window_->setToolTip(tr("Time window of the strip charts"));
   pause_ = new QCheckBox(tr("Freeze"), this);
   pause_->setObjectName("freeze");
-  pause_->setToolTip(tr("Freeze the plots; recording continues"));
+  pause_->setToolTip(tr("Freeze the plots at once; recording continues"));
   autoscale_ = new QCheckBox(tr("Autoscale"), this);
   autoscale_->setChecked(true);
   decimate_ = new QCheckBox(tr("Decimate"), this);
@@ -93,6 +101,7 @@ QVector<StripChart*> PlotTabs::addStripTab(const QString& title, const QVector<Q
     // An explicit minimum overrides the plots' size hints, so that a tab of several charts fits
     // a laptop screen; the splitter gives them the room there is.
     chart->setMinimumHeight(140);
+    for (const Overlay& o : overlays_) chart->addOverlay(o.buffer, o.layout, o.label);
     splitter->addWidget(chart);
     made << chart;
   }
@@ -106,6 +115,7 @@ XyPlot* PlotTabs::addXyTab(const QString& title, const QString& x, const QString
   plot->setMinimumSize(240, 200);
   plot->setSignals(x, y);
   plot->setTrail(trail_s);
+  for (const Overlay& o : overlays_) plot->addOverlay(o.buffer, o.layout, o.label);
   tabs_->addTab(plot, title);
   return plot;
 }
@@ -114,7 +124,11 @@ QVector<StripChart*> PlotTabs::chartsIn(int tab) const {
   QVector<StripChart*> out;
   if (QWidget* w = tabs_->widget(tab)) {
     if (auto* c = qobject_cast<StripChart*>(w)) out << c;
-    for (StripChart* c : w->findChildren<StripChart*>()) out << c;
+    if (auto* splitter = qobject_cast<QSplitter*>(w)) {
+      // Top to bottom, as on screen (findChildren's order is not the layout's).
+      for (int i = 0; i < splitter->count(); ++i)
+        if (auto* c = qobject_cast<StripChart*>(splitter->widget(i))) out << c;
+    }
   }
   return out;
 }
@@ -157,54 +171,209 @@ void PlotTabs::applyToolbar() {
 
 void PlotTabs::refresh() {
   const int current = tabs_->currentIndex();
-  for (StripChart* c : chartsIn(current)) c->refresh();
+  const auto charts = chartsIn(current);
+  for (StripChart* c : charts) c->refresh();
+  alignAxes(charts);
   if (auto* p = qobject_cast<XyPlot*>(tabs_->widget(current))) p->refresh();
+}
+
+void PlotTabs::alignAxes(const QVector<StripChart*>& charts) {
+  // Stacked charts share the time axis: their canvases start at the same x, whatever width
+  // each one's tick labels need (Qwt's plotmatrix recipe: one minimum extent for all).
+  if (charts.size() < 2) return;
+  int extent = 0;
+  for (StripChart* c : charts) extent = std::max(extent, c->yAxisExtent());
+  for (StripChart* c : charts) {
+    c->setYAxisMinimumExtent(extent);
+    c->refresh();  // replots only the charts whose margin changed
+  }
+}
+
+void PlotTabs::setRig(const QString& rig) {
+  if (rig != rig_) clearOverlays();
+  rig_ = rig;
 }
 
 void PlotTabs::setOverlay(const TelemetryBuffer* buffer, const core::SignalLayout* layout,
                           const QString& label) {
-  for (StripChart* c : stripCharts()) {
-    if (buffer) c->setOverlay(buffer, layout, label);
-    else c->clearOverlay();
+  clearOverlays();
+  if (buffer) addOverlay(buffer, layout, label, QString());
+}
+
+bool PlotTabs::addOverlay(const TelemetryBuffer* buffer, const core::SignalLayout* layout, const QString& label,
+                          const QString& rig, QString* error) {
+  if (!buffer || !layout) {
+    if (error) *error = tr("run %1 has no data to overlay").arg(label);
+    return false;
+  }
+  if (!rig.isEmpty() && !rig_.isEmpty() && rig != rig_) {
+    if (error)
+      *error = tr("run %1 was recorded on the %2 rig; the plots show the %3 rig, whose signals differ — "
+                  "switch to %2 to overlay it")
+                   .arg(label, rig, rig_);
+    return false;
+  }
+  overlays_.push_back({buffer, layout, label});
+  for (StripChart* c : stripCharts()) c->addOverlay(buffer, layout, label);
+  for (XyPlot* p : xyPlots()) p->addOverlay(buffer, layout, label);
+  return true;
+}
+
+void PlotTabs::clearOverlays() {
+  overlays_.clear();
+  for (StripChart* c : stripCharts()) c->clearOverlay();
+  for (XyPlot* p : xyPlots()) p->clearOverlays();
+}
+
+QStringList PlotTabs::suffixesForCurrent() const {
+  QWidget* w = tabs_->currentWidget();
+  if (!w) return {};
+  if (auto* env = qobject_cast<EnvelopePanel*>(w)) return env->threeDAvailable() ? QStringList{"png"} : QStringList{};
+  if (qobject_cast<XyPlot*>(w) || !chartsIn(tabs_->currentIndex()).isEmpty()) return {"png", "svg", "csv"};
+  return {};
+}
+
+QStringList PlotTabs::exportFilters(QString* why) const {
+  QWidget* w = tabs_->currentWidget();
+  const QString title = tabs_->tabText(tabs_->currentIndex()).replace("&&", "&");
+  if (auto* env = qobject_cast<EnvelopePanel*>(w)) {
+    if (!env->threeDAvailable()) {
+      if (why) *why = tr("The tab '%1' has nothing to export: its 3D view is off (%2), and its numbers are "
+                         "not a plot. Export the 'Momentum & singularity' tab for the data.")
+                          .arg(title, env->reason());
+      return {};
+    }
+    // A 3D view has no vector form and no CSV: the data are in the strip-chart tabs.
+    return {tr("PNG image of the 3D view (*.png)")};
+  }
+  if (suffixesForCurrent().isEmpty()) {
+    if (why) *why = tr("The tab '%1' has no plot to export.").arg(title);
+    return {};
+  }
+  return {tr("PNG image (*.png)"), tr("SVG image (*.svg)"), tr("CSV of the visible range (*.csv)")};
+}
+
+QString PlotTabs::pathForFilter(const QString& path, const QString& filter) const {
+  const QString suffix = QFileInfo(path).suffix().toLower();
+  if (!suffix.isEmpty() && suffixesForCurrent().contains(suffix)) return path;
+  const QRegularExpressionMatch m = QRegularExpression(QStringLiteral("\\*\\.(\\w+)")).match(filter);
+  return m.hasMatch() ? path + '.' + m.captured(1) : path;
+}
+
+namespace {
+// Renders `plots` one above the other into `painter` over `size` (px), heights in proportion
+// to their heights on screen.
+void renderStacked(const QVector<QwtPlot*>& plots, QPainter* painter, const QSizeF& size) {
+  double total = 0.0;
+  for (QwtPlot* p : plots) total += std::max(p->height(), 1);
+  QwtPlotRenderer renderer;
+  renderer.setDiscardFlag(QwtPlotRenderer::DiscardBackground, false);
+  double y = 0.0;
+  for (QwtPlot* p : plots) {
+    const double h = size.height() * std::max(p->height(), 1) / total;
+    renderer.render(p, painter, QRectF(0.0, y, size.width(), h));
+    y += h;
   }
 }
+}  // namespace
 
 bool PlotTabs::exportCurrent(const QString& path, QString* error) {
   const int current = tabs_->currentIndex();
-  if (auto* p = qobject_cast<XyPlot*>(tabs_->widget(current))) return p->exportImage(path, error);
-  const auto charts = chartsIn(current);
-  if (charts.isEmpty()) {
+  QWidget* w = tabs_->widget(current);
+  const QString suffix = QFileInfo(path).suffix().toLower();
+  if (auto* env = qobject_cast<EnvelopePanel*>(w)) return env->exportImage(path, error);
+  QVector<QwtPlot*> plots;
+  if (auto* p = qobject_cast<XyPlot*>(w)) plots << p;
+  for (StripChart* c : chartsIn(current)) plots << c;
+  if (plots.isEmpty()) {
     if (error) *error = tr("the current tab '%1' has no plot to export").arg(tabs_->tabText(current));
     return false;
   }
-  if (charts.size() == 1) return charts.first()->exportImage(path, error);
-  const QFileInfo info(path);
-  for (int i = 0; i < charts.size(); ++i) {
-    const QString part = info.path() + '/' + info.completeBaseName() + QStringLiteral("-%1.").arg(i + 1) + info.suffix();
-    if (!charts[i]->exportImage(part, error)) return false;
+  if (suffix != "png" && suffix != "svg") {
+    if (error) *error = tr("%1: export needs a .png or .svg file name").arg(path);
+    return false;
   }
-  return true;
+  // One file for the whole tab: the charts stacked as on screen, at twice the screen's size
+  // (PNG) so the figure prints sharply; SVG is resolution-independent.
+  int width = 0, height = 0;
+  for (QwtPlot* p : plots) {
+    width = std::max(width, p->width());
+    height += p->height();
+  }
+  const double scale = suffix == "png" ? 2.0 : 1.0;
+  const QSizeF size(std::max(width, 400) * scale, std::max(height, 300) * scale);
+  bool ok = false;
+  if (suffix == "png") {
+    QImage image(size.toSize(), QImage::Format_ARGB32);
+    image.fill(Qt::white);
+    image.setDotsPerMeterX(static_cast<int>(96 * scale / 0.0254));
+    image.setDotsPerMeterY(static_cast<int>(96 * scale / 0.0254));
+    {
+      QPainter painter(&image);
+      renderStacked(plots, &painter, size);
+    }
+    ok = image.save(path, "PNG");
+  } else {
+    QSvgGenerator svg;
+    svg.setFileName(path);
+    svg.setSize(size.toSize());
+    svg.setViewBox(QRectF(QPointF(0, 0), size));
+    svg.setTitle(tabs_->tabText(current).replace("&&", "&"));
+    {
+      QPainter painter(&svg);
+      renderStacked(plots, &painter, size);
+    }
+    ok = QFileInfo(path).size() > 0;
+  }
+  if (!ok && error) *error = tr("%1: could not be written").arg(path);
+  return ok;
 }
 
 bool PlotTabs::exportCurrentCsv(const QString& path, QString* error) {
-  const auto charts = chartsIn(tabs_->currentIndex());
+  const int current = tabs_->currentIndex();
+  if (auto* p = qobject_cast<XyPlot*>(tabs_->widget(current))) return p->exportCsv(path, error);
+  const auto charts = chartsIn(current);
   if (charts.isEmpty()) {
-    if (error) *error = tr("the current tab has no strip chart");
+    if (error)
+      *error = tr("the tab '%1' cannot be exported as CSV (no strip chart or XY plot)")
+                   .arg(tabs_->tabText(current).replace("&&", "&"));
     return false;
   }
-  if (charts.size() == 1) return charts.first()->exportCsv(path, error);
-  const QFileInfo info(path);
-  for (int i = 0; i < charts.size(); ++i) {
-    const QString part = info.path() + '/' + info.completeBaseName() + QStringLiteral("-%1.csv").arg(i + 1);
-    if (!charts[i]->exportCsv(part, error)) return false;
-  }
-  return true;
+  QVector<const StripChart*> all;
+  for (StripChart* c : charts) all << c;
+  return StripChart::exportCsv(all, path, error);
 }
 
 void PlotTabs::exportWithDialog() {
-  const QString path = QFileDialog::getSaveFileName(this, tr("Export plot"), QString(),
-                                                    tr("PNG image (*.png);;SVG image (*.svg);;CSV of visible range (*.csv)"));
-  if (path.isEmpty()) return;
+  QString why;
+  const QStringList filters = exportFilters(&why);
+  if (filters.isEmpty()) {
+    // Said before any file dialog: there is nothing to choose a file for.
+    QMessageBox box(QMessageBox::Information, tr("Nothing to export"), why, QMessageBox::Ok, this);
+    box.setObjectName("exportRefusedBox");
+    box.exec();
+    return;
+  }
+  QSettings settings;
+  QFileDialog dialog(this, tr("Export plot — one file for the whole tab"),
+                     settings.value("plots/exportDir").toString());
+  dialog.setObjectName("exportDialog");
+  dialog.setAcceptMode(QFileDialog::AcceptSave);
+  dialog.setNameFilters(filters);
+  // The overwrite question comes after the filter's extension is added (below), so that it
+  // asks about the file that is really written.
+  dialog.setOption(QFileDialog::DontConfirmOverwrite, true);
+  if (dialog.exec() != QDialog::Accepted || dialog.selectedFiles().isEmpty()) return;
+  const QString path = pathForFilter(dialog.selectedFiles().first(), dialog.selectedNameFilter());
+  settings.setValue("plots/exportDir", QFileInfo(path).absolutePath());
+  if (QFileInfo::exists(path)) {
+    QMessageBox box(QMessageBox::Question, tr("Replace file?"),
+                    tr("%1 already exists. Replace it?").arg(QFileInfo(path).fileName()),
+                    QMessageBox::Yes | QMessageBox::No, this);
+    box.setObjectName("overwriteBox");
+    box.setDefaultButton(QMessageBox::No);
+    if (box.exec() != QMessageBox::Yes) return;
+  }
   QString error;
   const bool ok = path.endsWith(".csv", Qt::CaseInsensitive) ? exportCurrentCsv(path, &error)
                                                               : exportCurrent(path, &error);

@@ -1,7 +1,17 @@
 #pragma once
-// The plot area: tabs of strip charts (several per tab, stacked) and XY plots, with one toolbar
-// acting on the current tab — time window, pause/freeze, autoscale, decimation, export PNG/SVG
-// and CSV of the visible range. refresh() (once per GUI frame) redraws only the visible tab.
+// The plot area: tabs of strip charts (several per tab, stacked, their canvases lined up on one
+// left edge) and XY plots, with one toolbar acting on the current tab — time window,
+// pause/freeze, autoscale, decimation, export. refresh() (once per GUI frame) redraws only the
+// visible tab, and only what has something new to show.
+//
+// Export writes ONE file per tab: a stacked tab's charts in one image (PNG/SVG, top to bottom),
+// or one CSV with `t` once and every visible signal (the run CSV's header convention,
+// core/recorder/run_export.h). The dialog offers only the formats the tab can write (the 3D
+// envelope: PNG of the view; no 3D view: says so before any dialog); the selected filter
+// supplies a missing extension and an existing file is replaced only after a Yes.
+//
+// Overlays of recorded runs apply to every strip chart and XY plot (also tabs added later);
+// one recorded on another rig than the one shown is refused with the reason.
 //
 // Thread: GUI thread. The buffer and layout passed to setSource() outlive the tabs or are
 // replaced by the next setSource().
@@ -58,20 +68,47 @@ class PlotTabs : public QWidget {
   /// Redraws the visible tab. Once per frame.
   void refresh();
 
-  /// Overlay of a recorded run on every strip chart (nullptr clears it).
+  /// The rig whose plots are shown (setupRigPlots sets it); a change drops the overlays.
+  void setRig(const QString& rig);
+  QString rig() const { return rig_; }
+
+  /// Overlay of a recorded run alone on every plot (nullptr clears them all).
   void setOverlay(const TelemetryBuffer* buffer, const core::SignalLayout* layout, const QString& label);
+  /// One more overlaid run (`label` = its id) recorded on `rig`: refused (false, *error says
+  /// why) when `rig` is not the rig shown. Each run gets its own colours.
+  bool addOverlay(const TelemetryBuffer* buffer, const core::SignalLayout* layout, const QString& label,
+                  const QString& rig, QString* error = nullptr);
+  void clearOverlays();
+  int overlayCount() const { return overlays_.size(); }
 
-  /// Asks for a file (PNG, SVG or CSV of the visible range) and exports the current tab; a
-  /// failure is shown in a message box. The toolbar's Export… and File → Export call it.
+  /// Asks for a file and exports the current tab: PNG, SVG or CSV of the visible range (strip
+  /// and XY tabs), PNG of the 3D view (envelope tab). A tab with nothing it can write says so
+  /// instead of opening the dialog. Failures and refusals are shown in a message box. The
+  /// toolbar's Export… and File → Export call it.
   void exportWithDialog();
+  /// The name filters the dialog offers for the current tab (empty: nothing to export, and
+  /// *why says so).
+  QStringList exportFilters(QString* why = nullptr) const;
+  /// `path` with the extension of `filter` ("PNG image (*.png)") unless it has one the current
+  /// tab can write.
+  QString pathForFilter(const QString& path, const QString& filter) const;
 
-  /// Exports the current tab; chart N of a stacked tab goes to "<base>-N.<suffix>".
+  /// Exports the current tab as one image (PNG/SVG by suffix; a stacked tab's charts one above
+  /// the other; the envelope tab: PNG of the 3D view).
   bool exportCurrent(const QString& path, QString* error = nullptr);
+  /// The current tab's visible range as one CSV: `t,<signal>,...` over all its charts.
   bool exportCurrentCsv(const QString& path, QString* error = nullptr);
 
  private:
+  struct Overlay {
+    const TelemetryBuffer* buffer;
+    const core::SignalLayout* layout;
+    QString label;
+  };
   QVector<StripChart*> chartsIn(int tab) const;
   void applyToolbar();
+  void alignAxes(const QVector<StripChart*>& charts);
+  QStringList suffixesForCurrent() const;
 
   QTabWidget* tabs_;
   QDoubleSpinBox* window_;
@@ -81,6 +118,8 @@ class PlotTabs : public QWidget {
   QVector<QWidget*> borrowed_;  // panels of addPanelTab(), not owned
   const TelemetryBuffer* buffer_ = nullptr;
   const core::SignalLayout* layout_ = nullptr;
+  QString rig_;
+  QVector<Overlay> overlays_;
 };
 
 }  // namespace cmg::widgets

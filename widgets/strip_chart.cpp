@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <QContextMenuEvent>
 #include <QDragEnterEvent>
@@ -12,6 +13,7 @@
 #include <QMenu>
 #include <QMimeData>
 #include <QMouseEvent>
+#include <QResizeEvent>
 #include <QTextStream>
 #include <QMap>
 #include <qwt_legend.h>
@@ -20,6 +22,7 @@
 #include <qwt_plot_marker.h>
 #include <qwt_plot_renderer.h>
 #include <qwt_scale_map.h>
+#include <qwt_scale_widget.h>
 
 #include "widgets/plot_style.h"
 #include "widgets/signal_list.h"
@@ -34,6 +37,7 @@ StripChart::StripChart(const TelemetryBuffer* buffer, const core::SignalLayout* 
   setAutoReplot(false);
   setAxisTitle(QwtPlot::xBottom, tr("t [s]"));
   insertLegend(nullptr);
+  titleFont_ = axisWidget(QwtPlot::yLeft)->title().usedFont(axisWidget(QwtPlot::yLeft)->font());
   auto makeCursor = [this](const char* label, QColor color) {
     auto* m = new QwtPlotMarker;
     m->setLineStyle(QwtPlotMarker::VLine);
@@ -54,14 +58,22 @@ StripChart::StripChart(const TelemetryBuffer* buffer, const core::SignalLayout* 
 StripChart::~StripChart() = default;
 
 void StripChart::setSource(const TelemetryBuffer* buffer, const core::SignalLayout* layout) {
-  const QStringList names = signalNames();
+  // Signals asked for that the old source lacked come back when the new one has them.
+  const QStringList names = requested_;
   clearSignals();
   buffer_ = buffer;
   layout_ = layout;
   for (const QString& n : names) addSignal(n);
+  // A frozen chart stays frozen on the new source, at the new source's current data.
+  if (paused_) {
+    paused_ = false;
+    setPaused(true);
+  }
+  dirty_ = true;
 }
 
 bool StripChart::addSignal(const QString& name) {
+  if (!requested_.contains(name)) requested_ << name;
   if (!layout_ || !buffer_) return false;
   const auto index = layout_->find(name.toStdString());
   if (!index || *index >= buffer_->channels()) return false;
@@ -73,12 +85,14 @@ bool StripChart::addSignal(const QString& name) {
   c.series = new DecimatedSeries(buffer_, c.channel);
   c.series->setMode(mode_);
   const QString unit = QString::fromStdString(layout_->spec(c.channel).unit);
-  c.curve = new QwtPlotCurve(unit.isEmpty() ? name : QStringLiteral("%1 [%2]").arg(name, unit));
+  const QString shown = displayName(name);
+  c.curve = new QwtPlotCurve(unit.isEmpty() ? shown : QStringLiteral("%1 [%2]").arg(shown, unit));
   c.curve->setPen(QPen(curveColor(colorIndex_++), 1.5));
   c.curve->setData(c.series);  // the curve owns the series
   c.curve->attach(this);
   curves_.push_back(c);
-  attachOverlay(curves_.back());
+  for (std::size_t k = 0; k < overlays_.size(); ++k) attachOverlay(curves_.back(), k);
+  dirty_ = true;
   if (!legend()) {
     auto* legendWidget = new QwtLegend;
     insertLegend(legendWidget, QwtPlot::TopLegend);
@@ -88,13 +102,17 @@ bool StripChart::addSignal(const QString& name) {
   return true;
 }
 
-void StripChart::detachCurve(Curve& c) {
-  if (c.overlay) {
-    c.overlay->detach();
-    delete c.overlay;
-    c.overlay = nullptr;
-    c.overlaySeries = nullptr;
+void StripChart::detachOverlays(Curve& c) {
+  for (auto& o : c.overlays) {
+    o.curve->detach();
+    delete o.curve;
   }
+  c.overlays.clear();
+  dirty_ = true;
+}
+
+void StripChart::detachCurve(Curve& c) {
+  detachOverlays(c);
   c.curve->detach();
   delete c.curve;
   c.curve = nullptr;
@@ -104,17 +122,21 @@ void StripChart::detachCurve(Curve& c) {
 void StripChart::removeSignal(const QString& name) {
   auto it = std::find_if(curves_.begin(), curves_.end(),
                          [&](const Curve& c) { return c.name == name; });
+  requested_.removeAll(name);
   if (it == curves_.end()) return;
   detachCurve(*it);
   curves_.erase(it);
+  dirty_ = true;
   updateAxisTitle();
   Q_EMIT signalsChanged();
 }
 
 void StripChart::clearSignals() {
+  requested_.clear();
   for (auto& c : curves_) detachCurve(c);
   curves_.clear();
   colorIndex_ = 0;
+  dirty_ = true;
   updateAxisTitle();
   Q_EMIT signalsChanged();
 }
@@ -125,14 +147,30 @@ QStringList StripChart::signalNames() const {
   return names;
 }
 
-void StripChart::setTimeWindow(double seconds) { window_s_ = std::max(seconds, 1e-3); }
+void StripChart::setTimeWindow(double seconds) {
+  const double w = std::max(seconds, 1e-3);
+  if (w != window_s_) dirty_ = true;
+  window_s_ = w;
+}
 
 void StripChart::setPaused(bool paused) {
-  if (paused && !paused_) pausedAt_ = t1_;
+  if (paused && !paused_) {
+    // Frozen at once: the window ends where it ends now, and no sample newer than the newest
+    // one held now is drawn (a young run's window [start, start + window] would otherwise keep
+    // filling from the left).
+    pausedData_ = buffer_ && !buffer_->empty() ? buffer_->lastTime() : 0.0;
+    const double start = buffer_ && !buffer_->empty() ? buffer_->firstTime() : 0.0;
+    pausedAt_ = std::max(pausedData_, start + window_s_);
+    for (auto& c : curves_) c.series->setDataEnd(pausedData_);
+  } else if (!paused && paused_) {
+    for (auto& c : curves_) c.series->setDataEnd(INFINITY);
+  }
+  if (paused != paused_) dirty_ = true;
   paused_ = paused;
 }
 
 void StripChart::setAutoscale(bool on) {
+  dirty_ = true;
   autoscale_ = on;
   if (on) setAxisAutoScale(QwtPlot::yLeft, true);
   else setAxisScale(QwtPlot::yLeft, fixedLo_, fixedHi_);
@@ -146,81 +184,190 @@ void StripChart::setFixedRange(double lo, double hi) {
 }
 
 void StripChart::setDecimation(DecimatedSeries::Mode mode) {
+  if (mode != mode_) dirty_ = true;
   mode_ = mode;
   for (auto& c : curves_) {
     c.series->setMode(mode);
-    if (c.overlaySeries) c.overlaySeries->setMode(mode);
+    for (auto& o : c.overlays) o.series->setMode(mode);
   }
 }
 
 void StripChart::setOverlay(const TelemetryBuffer* buffer, const core::SignalLayout* layout,
                             const QString& label, double offset_s) {
   clearOverlay();
-  overlayBuffer_ = buffer;
-  overlayLayout_ = layout;
-  overlayLabel_ = label;
-  overlayOffset_ = offset_s;
-  for (auto& c : curves_) attachOverlay(c);
+  addOverlay(buffer, layout, label, offset_s);
 }
 
-void StripChart::attachOverlay(Curve& c) {
-  if (!overlayBuffer_ || !overlayLayout_) return;
-  const auto index = overlayLayout_->find(c.name.toStdString());
-  if (!index || *index >= overlayBuffer_->channels()) return;
-  c.overlaySeries = new DecimatedSeries(overlayBuffer_, *index);
-  c.overlaySeries->setMode(mode_);
-  c.overlaySeries->setTimeOffset(overlayOffset_);
-  c.overlay = new QwtPlotCurve(QStringLiteral("%1 (%2)").arg(c.name, overlayLabel_));
-  QPen pen = c.curve->pen();
-  pen.setStyle(Qt::DashLine);
-  pen.setColor(pen.color().lighter(130));
-  c.overlay->setPen(pen);
-  c.overlay->setData(c.overlaySeries);
-  c.overlay->attach(this);
+void StripChart::addOverlay(const TelemetryBuffer* buffer, const core::SignalLayout* layout,
+                            const QString& label, double offset_s) {
+  if (!buffer || !layout) return;
+  overlays_.push_back({buffer, layout, label, offset_s});
+  for (auto& c : curves_) attachOverlay(c, overlays_.size() - 1);
+  dirty_ = true;
+}
+
+void StripChart::attachOverlay(Curve& c, std::size_t which) {
+  const OverlaySource& src = overlays_[which];
+  const auto index = src.layout->find(c.name.toStdString());
+  if (!index || *index >= src.buffer->channels()) return;
+  OverlayCurve o;
+  o.series = new DecimatedSeries(src.buffer, *index);
+  o.series->setMode(mode_);
+  o.series->setTimeOffset(src.offset_s);
+  o.curve = new QwtPlotCurve(QStringLiteral("%1 — run %2").arg(displayName(c.name), src.label));
+  // A colour no other curve of this chart has (live curves and earlier overlays took theirs),
+  // and a dash pattern per run: two runs overlaid on one signal stay apart in print too.
+  static const Qt::PenStyle dashes[] = {Qt::DashLine, Qt::DotLine, Qt::DashDotLine, Qt::DashDotDotLine};
+  o.curve->setPen(QPen(curveColor(colorIndex_++), 1.5, dashes[which % 4]));
+  o.curve->setData(o.series);
+  o.curve->attach(this);
+  c.overlays.push_back(o);
 }
 
 void StripChart::clearOverlay() {
-  for (auto& c : curves_) {
-    if (c.overlay) {
-      c.overlay->detach();
-      delete c.overlay;
-      c.overlay = nullptr;
-      c.overlaySeries = nullptr;
-    }
-  }
-  overlayBuffer_ = nullptr;
-  overlayLayout_ = nullptr;
+  for (auto& c : curves_) detachOverlays(c);
+  overlays_.clear();
+  // Colours start after the live curves again.
+  colorIndex_ = static_cast<int>(curves_.size());
+  dirty_ = true;
 }
 
+QStringList StripChart::overlayTitles() const {
+  QStringList out;
+  for (const auto& c : curves_)
+    for (const auto& o : c.overlays) out << o.curve->title().text();
+  return out;
+}
+
+QVector<QColor> StripChart::curveColors() const {
+  QVector<QColor> out;
+  for (const QwtPlotItem* item : itemList(QwtPlotItem::Rtti_PlotCurve))
+    out << static_cast<const QwtPlotCurve*>(item)->pen().color();
+  return out;
+}
+
+void StripChart::setSignalLabel(const QString& name, const QString& label) {
+  labels_[name] = label;
+  for (auto& c : curves_) {
+    if (c.name != name) continue;
+    const QString unit = QString::fromStdString(layout_->spec(c.channel).unit);
+    c.curve->setTitle(unit.isEmpty() ? label : QStringLiteral("%1 [%2]").arg(label, unit));
+  }
+  updateAxisTitle();
+  dirty_ = true;
+}
+
+QString StripChart::displayName(const QString& name) const { return labels_.value(name, name); }
+
 void StripChart::updateAxisTitle() {
-  // One title listing each unit once: "q1, q2 [rad] · w1 [rad/s]".
+  // One title listing each unit once: "q1, q2 [rad] · w1 [rad/s]" when it fits the axis'
+  // length; otherwise the units alone ("[rad] · [rad/s]"; nothing for unitless signals), the
+  // names being in the legend above, so that a short chart never shows a cut title.
   QStringList units;
   QMap<QString, QStringList> byUnit;
   for (const auto& c : curves_) {
     const QString unit = QString::fromStdString(layout_->spec(c.channel).unit);
     if (!byUnit.contains(unit)) units << unit;
-    byUnit[unit] << c.name;
+    byUnit[unit] << displayName(c.name);
   }
-  QStringList parts;
-  for (const QString& u : units)
-    parts << (u.isEmpty() ? byUnit[u].join(", ") : QStringLiteral("%1 [%2]").arg(byUnit[u].join(", "), u));
-  setAxisTitle(QwtPlot::yLeft, parts.isEmpty() ? tr("drop a signal here") : parts.join(QStringLiteral(" · ")));
+  QStringList full, brief;
+  for (const QString& u : units) {
+    full << (u.isEmpty() ? byUnit[u].join(", ") : QStringLiteral("%1 [%2]").arg(byUnit[u].join(", "), u));
+    if (!u.isEmpty()) brief << QStringLiteral("[%1]").arg(u);  // unitless: the legend names them
+  }
+  QString title = full.isEmpty() ? tr("drop a signal here") : full.join(QStringLiteral(" · "));
+  // Measured in the font the title is drawn in (Qwt's bold title font), against the axis' own
+  // length; a chart too short even for the units gets them in a smaller font, never cut.
+  const QwtScaleWidget* axis = axisWidget(QwtPlot::yLeft);
+  const int room = std::max(std::min(canvas()->height(), axis->height()) - 4, 30);
+  QFont font = titleFont_;
+  QFontMetrics fm(font);
+  if (fm.horizontalAdvance(title) > room && !full.isEmpty()) title = brief.join(QStringLiteral(" · "));
+  while (fm.horizontalAdvance(title) > room && font.pointSizeF() > 7.0) {
+    font.setPointSizeF(font.pointSizeF() - 1.0);
+    fm = QFontMetrics(font);
+  }
+  if (fm.horizontalAdvance(title) > room) title = fm.elidedText(title, Qt::ElideMiddle, room);
+  const QwtText current = axisTitle(QwtPlot::yLeft);
+  if (current.text() != title || current.font() != font) {
+    QwtText text(title);
+    text.setFont(font);
+    setAxisTitle(QwtPlot::yLeft, text);
+    dirty_ = true;
+  }
+}
+
+void StripChart::resizeEvent(QResizeEvent* event) {
+  QwtPlot::resizeEvent(event);
+  updateAxisTitle();
+  if (fitTicks(this, QwtPlot::yLeft)) dirty_ = true;
+  if (fitTicks(this, QwtPlot::xBottom)) dirty_ = true;
+}
+
+int StripChart::yAxisExtent() {
+  // QwtScaleDraw::extent() is at least the minimum extent: measure without it.
+  QwtScaleWidget* w = axisWidget(QwtPlot::yLeft);
+  QwtScaleDraw* sd = w->scaleDraw();
+  const double minimum = sd->minimumExtent();
+  sd->setMinimumExtent(0.0);
+  const int extent = static_cast<int>(std::ceil(sd->extent(w->font())));
+  sd->setMinimumExtent(minimum);
+  return extent + yTitlePart();
+}
+
+int StripChart::yTitlePart() const {
+  // The title's band beside the scale (none for an empty title): part of the axis' width.
+  const QwtScaleWidget* w = axisWidget(QwtPlot::yLeft);
+  if (w->title().isEmpty()) return 0;
+  return w->titleHeightForWidth(std::max(w->height(), 1)) + w->spacing();
+}
+
+void StripChart::setYAxisMinimumExtent(int width) {
+  QwtScaleDraw* sd = axisWidget(QwtPlot::yLeft)->scaleDraw();
+  const int px = std::max(width - yTitlePart(), 0);
+  if (static_cast<int>(sd->minimumExtent()) == px) return;
+  sd->setMinimumExtent(px);
+  axisWidget(QwtPlot::yLeft)->updateGeometry();
+  updateLayout();
+  dirty_ = true;
 }
 
 void StripChart::refresh() {
   double end = paused_ ? pausedAt_ : (buffer_ && !buffer_->empty() ? buffer_->lastTime() : 0.0);
   const double start = buffer_ && !buffer_->empty() ? buffer_->firstTime() : 0.0;
   if (!paused_) end = std::max(end, start + window_s_);  // a young run fills from the left
+  const std::size_t total = buffer_ ? buffer_->totalAppended() : 0;
+  // Nothing new to show (no new samples, or frozen; same window and size): no replot.
+  if (!dirty_ && buffer_ == shownBuffer_ && (paused_ || total == shownTotal_) && end == shownT1_ &&
+      end - window_s_ == shownT0_ && size() == shownSize_)
+    return;
+  dirty_ = false;
+  shownBuffer_ = buffer_;
+  shownTotal_ = total;
+  shownSize_ = size();
   t1_ = end;
   t0_ = end - window_s_;
+  shownT0_ = t0_;
+  shownT1_ = t1_;
   setAxisScale(QwtPlot::xBottom, t0_, t1_);
   const int pixels = std::max(canvas()->width(), 100);
   for (auto& c : curves_) {
     c.series->update(t0_, t1_, pixels);
-    if (c.overlaySeries) c.overlaySeries->update(t0_, t1_, pixels);
+    for (auto& o : c.overlays) o.series->update(t0_, t1_, pixels);
   }
   if (!autoscale_) setAxisScale(QwtPlot::yLeft, fixedLo_, fixedHi_);
   replot();
+  ++replots_;
+}
+
+double StripChart::lastDrawnTime() const {
+  double t = NAN;
+  for (const auto& c : curves_)
+    if (c.series->size() > 0) {
+      const double last = c.series->sample(c.series->size() - 1).x();
+      if (std::isnan(t) || last > t) t = last;
+    }
+  return t;
 }
 
 std::size_t StripChart::pointsDrawn() const {
@@ -350,26 +497,56 @@ bool StripChart::exportImage(const QString& path, QString* error) {
   return true;
 }
 
-bool StripChart::exportCsv(const QString& path, QString* error) {
+bool StripChart::exportCsv(const QString& path, QString* error) { return exportCsv({this}, path, error); }
+
+bool StripChart::exportCsv(const QVector<const StripChart*>& charts, const QString& path, QString* error) {
+  // The run CSV's convention (core/recorder/run_export.h): header `t,<signal>,...`, SI units,
+  // %.17g for t and %.10g for the signals. One `t` column for all the charts of a tab (they
+  // share the buffer and the time window); a signal shown in two charts is written once.
+  if (charts.isEmpty() || !charts.first()) {
+    if (error) *error = tr("%1: nothing to export").arg(path);
+    return false;
+  }
+  const StripChart* lead = charts.first();
+  const TelemetryBuffer* buffer = lead->buffer_;
+  QStringList names;
+  std::vector<std::size_t> channels;
+  for (const StripChart* c : charts) {
+    if (c->buffer_ != buffer) continue;
+    for (const auto& curve : c->curves_) {
+      if (names.contains(curve.name)) continue;
+      names << curve.name;
+      channels.push_back(curve.channel);
+    }
+  }
   QFile file(path);
-  if (!file.open(QIODevice::WriteOnly | QIODevice::Truncate | QIODevice::Text)) {
+  if (!file.open(QIODevice::WriteOnly | QIODevice::Truncate)) {
     if (error) *error = tr("%1: %2").arg(path, file.errorString());
     return false;
   }
-  QTextStream out(&file);
-  out.setRealNumberPrecision(10);
-  out << "t[s]";
-  for (const auto& c : curves_)
-    out << ',' << c.name << '[' << QString::fromStdString(layout_->spec(c.channel).unit) << ']';
-  out << '\n';
-  if (buffer_) {
-    for (std::size_t i = buffer_->lowerBound(t0_); i < buffer_->size() && buffer_->time(i) <= t1_; ++i) {
-      out << buffer_->time(i);
-      for (const auto& c : curves_) out << ',' << buffer_->value(c.channel, i);
-      out << '\n';
+  QByteArray text = "t";
+  for (const QString& n : names) text += ',' + n.toUtf8();
+  text += '\n';
+  if (buffer) {
+    const double t0 = lead->t0_;
+    const double t1 = lead->paused_ ? std::min(lead->t1_, lead->pausedData_) : lead->t1_;
+    char cell[40];
+    for (std::size_t i = buffer->lowerBound(t0); i < buffer->size() && buffer->time(i) <= t1; ++i) {
+      std::snprintf(cell, sizeof cell, "%.17g", buffer->time(i));
+      text += cell;
+      for (std::size_t ch : channels) {
+        std::snprintf(cell, sizeof cell, ",%.10g", buffer->value(ch, i));
+        text += cell;
+      }
+      text += '\n';
+      if (text.size() > (1 << 20)) {
+        file.write(text);
+        text.clear();
+      }
     }
   }
-  out.flush();
+  file.write(text);
+  file.close();
   if (file.error() != QFileDevice::NoError) {
     if (error) *error = tr("%1: %2").arg(path, file.errorString());
     return false;

@@ -1,5 +1,8 @@
 #include "widgets/xy_plot.h"
 
+#include <cstdio>
+
+#include <QFile>
 #include <QFileInfo>
 #include <qwt_legend.h>
 #include <qwt_plot_curve.h>
@@ -19,6 +22,7 @@ XyPlot::XyPlot(const TelemetryBuffer* buffer, const core::SignalLayout* layout, 
   refCurve_ = new QwtPlotCurve(tr("planned"));
   refCurve_->setPen(QPen(QColor(213, 94, 0), 2, Qt::DashLine));
   refCurve_->setVisible(false);
+  refCurve_->setItemAttribute(QwtPlotItem::Legend, false);  // no "planned" entry without a plan
   refCurve_->attach(this);
   trail_ = new QwtPlotCurve(tr("trail"));
   trail_->setPen(QPen(curveColor(0), 1.5));
@@ -39,6 +43,7 @@ void XyPlot::setSource(const TelemetryBuffer* buffer, const core::SignalLayout* 
 bool XyPlot::setSignals(const QString& x, const QString& y) {
   xName_ = x;
   yName_ = y;
+  dirty_ = true;
   trail_->setData(new QwtPointSeriesData);  // drops the old series
   series_ = nullptr;
   if (!buffer_ || !layout_) return false;
@@ -60,21 +65,67 @@ bool XyPlot::setSignals(const QString& x, const QString& y) {
 }
 
 void XyPlot::setReference(const QPolygonF& path, const QString& label) {
+  // The window hands the same plan over every frame: only a different one needs a replot.
+  if (path == reference_ && label == refCurve_->title().text()) return;
+  dirty_ = true;
   reference_ = path;
   refCurve_->setSamples(path);
   refCurve_->setTitle(label);
   refCurve_->setVisible(!path.isEmpty());
+  refCurve_->setItemAttribute(QwtPlotItem::Legend, !path.isEmpty());
 }
 
 void XyPlot::setFixedRanges(double x0, double x1, double y0, double y1) {
   fixed_ = true;
+  dirty_ = true;
   setAxisScale(QwtPlot::xBottom, x0, x1);
   setAxisScale(QwtPlot::yLeft, y0, y1);
 }
 
 std::size_t XyPlot::trailPoints() const { return series_ ? series_->size() : 0; }
 
+void XyPlot::addOverlay(const TelemetryBuffer* buffer, const core::SignalLayout* layout, const QString& label) {
+  if (!buffer || !layout) return;
+  const auto xi = layout->find(xName_.toStdString());
+  const auto yi = layout->find(yName_.toStdString());
+  if (!xi || !yi || *xi >= buffer->channels() || *yi >= buffer->channels()) return;
+  Overlay o;
+  o.series = new XySeries(buffer, *xi, *yi);
+  o.series->update(0.0);  // the whole recorded path; it does not change
+  o.curve = new QwtPlotCurve(QStringLiteral("%1 – %2 — run %3").arg(xName_, yName_, label));
+  // Colours after the live trail's (0) and the plan's; a dash pattern per run.
+  static const Qt::PenStyle dashes[] = {Qt::DashLine, Qt::DotLine, Qt::DashDotLine, Qt::DashDotDotLine};
+  const int k = static_cast<int>(overlays_.size());
+  o.curve->setPen(QPen(curveColor(2 + k), 1.5, dashes[k % 4]));
+  o.curve->setData(o.series);
+  o.curve->setZ(trail_->z() - 1);  // under the live trail
+  o.curve->attach(this);
+  overlays_.push_back(o);
+  dirty_ = true;
+}
+
+void XyPlot::clearOverlays() {
+  for (auto& o : overlays_) {
+    o.curve->detach();
+    delete o.curve;
+  }
+  overlays_.clear();
+  dirty_ = true;
+}
+
+QStringList XyPlot::overlayTitles() const {
+  QStringList out;
+  for (const auto& o : overlays_) out << o.curve->title().text();
+  return out;
+}
+
 void XyPlot::refresh() {
+  const std::size_t total = buffer_ ? buffer_->totalAppended() : 0;
+  if (!dirty_ && buffer_ == shownBuffer_ && total == shownTotal_ && size() == shownSize_) return;
+  dirty_ = false;
+  shownBuffer_ = buffer_;
+  shownTotal_ = total;
+  shownSize_ = size();
   if (series_) {
     series_->update(trail_s_);
     if (series_->size() > 0) {
@@ -89,6 +140,7 @@ void XyPlot::refresh() {
     setAxisAutoScale(QwtPlot::yLeft, true);
   }
   replot();
+  ++replots_;
 }
 
 bool XyPlot::exportImage(const QString& path, QString* error) {
@@ -99,7 +151,42 @@ bool XyPlot::exportImage(const QString& path, QString* error) {
   }
   QwtPlotRenderer renderer;
   renderer.renderDocument(this, path, suffix, QSizeF(150, 150), 100);
-  return QFileInfo::exists(path);
+  if (!QFileInfo::exists(path)) {
+    if (error) *error = tr("%1: could not be written").arg(path);
+    return false;
+  }
+  return true;
+}
+
+bool XyPlot::exportCsv(const QString& path, QString* error) {
+  if (!series_ || !buffer_ || !layout_) {
+    if (error) *error = tr("%1: the plot shows no signals").arg(path);
+    return false;
+  }
+  const auto xi = layout_->find(xName_.toStdString());
+  const auto yi = layout_->find(yName_.toStdString());
+  QFile file(path);
+  if (!xi || !yi || !file.open(QIODevice::WriteOnly | QIODevice::Truncate)) {
+    if (error) *error = tr("%1: %2").arg(path, file.errorString());
+    return false;
+  }
+  // The run CSV's convention (core/recorder/run_export.h): `t,<signal>,...`, SI units.
+  QByteArray text = "t," + xName_.toUtf8() + ',' + yName_.toUtf8() + '\n';
+  const std::size_t first =
+      buffer_->empty() ? 0 : (trail_s_ > 0 ? buffer_->lowerBound(buffer_->lastTime() - trail_s_) : 0);
+  char cell[100];
+  for (std::size_t i = first; i < buffer_->size(); ++i) {
+    std::snprintf(cell, sizeof cell, "%.17g,%.10g,%.10g\n", buffer_->time(i), buffer_->value(*xi, i),
+                  buffer_->value(*yi, i));
+    text += cell;
+  }
+  file.write(text);
+  file.close();
+  if (file.error() != QFileDevice::NoError) {
+    if (error) *error = tr("%1: %2").arg(path, file.errorString());
+    return false;
+  }
+  return true;
 }
 
 }  // namespace cmg::widgets

@@ -5,13 +5,18 @@
 //
 // The trail is the last `trail_s` seconds of the live TelemetryBuffer (zero-copy XySeries);
 // the current point is a marker. A reference polygon (SI, in the plot's x/y units) is drawn
-// dashed underneath, e.g. the planned loop (0,0)→(a,0)→(a,b)→(0,b)→(0,0). refresh() once per
-// frame. Thread: GUI thread; buffer and layout outlive the plot or are replaced by setSource().
+// dashed underneath, e.g. the planned loop (0,0)→(a,0)→(a,b)→(0,b)→(0,0). Recorded runs can be
+// overlaid (their whole x–y path, each its own colour, legend "q1–q2 — run <id>"). refresh()
+// once per frame; it replots only when the trail, the reference, an overlay or the size
+// changed. Thread: GUI thread; buffers and layouts outlive the plot or are replaced by
+// setSource() / clearOverlays().
 
 #include <cstddef>
+#include <vector>
 
 #include <QPolygonF>
 #include <QString>
+#include <QStringList>
 #include <qwt_plot.h>
 
 #include "core/signals/signal_layout.h"
@@ -36,7 +41,10 @@ class XyPlot : public QwtPlot {
   QString ySignal() const { return yName_; }
 
   /// Trail length in s (<= 0: everything held).
-  void setTrail(double seconds) { trail_s_ = seconds; }
+  void setTrail(double seconds) {
+    trail_s_ = seconds;
+    dirty_ = true;
+  }
   double trail() const { return trail_s_; }
 
   /// A dashed reference path (planned maneuver, region boundary); empty clears it.
@@ -45,12 +53,22 @@ class XyPlot : public QwtPlot {
   /// Fixed axis ranges (SI); otherwise both axes autoscale to trail and reference.
   void setFixedRanges(double x0, double x1, double y0, double y1);
 
+  /// Overlays the x–y path of a recorded run (`label` is its id); nothing when it lacks x or y.
+  void addOverlay(const TelemetryBuffer* buffer, const core::SignalLayout* layout, const QString& label);
+  void clearOverlays();
+  /// Legend titles of the overlay paths (tests).
+  QStringList overlayTitles() const;
+
   /// Points in the trail after the last refresh().
   std::size_t trailPoints() const;
+  /// Replots done by refresh() since construction (an idle plot does not replot).
+  int replotCount() const { return replots_; }
 
   void refresh();
 
   bool exportImage(const QString& path, QString* error = nullptr);
+  /// The trail as CSV in the run CSV's convention: `t,<x>,<y>`.
+  bool exportCsv(const QString& path, QString* error = nullptr);
 
  private:
   const TelemetryBuffer* buffer_;
@@ -63,6 +81,16 @@ class XyPlot : public QwtPlot {
   QwtPlotMarker* head_;
   XySeries* series_ = nullptr;  // owned by trail_
   bool fixed_ = false;
+  struct Overlay {
+    QwtPlotCurve* curve = nullptr;  // owned by the plot
+    XySeries* series = nullptr;     // owned by curve
+  };
+  std::vector<Overlay> overlays_;
+  bool dirty_ = true;
+  const TelemetryBuffer* shownBuffer_ = nullptr;
+  std::size_t shownTotal_ = 0;
+  QSize shownSize_;
+  int replots_ = 0;
 };
 
 }  // namespace cmg::widgets
