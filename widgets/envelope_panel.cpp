@@ -30,12 +30,26 @@ EnvelopePanel::EnvelopePanel(QWidget* parent) : QWidget(parent) {
   // squeeze the docks beside it.
   numbers_->setWordWrap(true);
   caption_->setWordWrap(true);
+  legend_ = new QLabel(this);
+  legend_->setObjectName("envelopeLegend");
+  legend_->setWordWrap(true);
+  legend_->setTextFormat(Qt::RichText);
+  auto swatch = [](const QColor& c, const QString& what) {
+    return QStringLiteral("<span style='color:%1; font-size:large'>&#9632;</span>&nbsp;%2").arg(c.name(), what);
+  };
+  legend_->setText(QStringList{swatch(surfaceColor(SurfaceClass::External), tr("external envelope")),
+                               swatch(surfaceColor(SurfaceClass::Elliptic), tr("internal, elliptic")),
+                               swatch(surfaceColor(SurfaceClass::Hyperbolic), tr("internal, hyperbolic")),
+                               swatch(momentumColor(), tr("H (arrow from the origin)")),
+                               swatch(trailColor(), tr("H trail (10 s)"))}
+                       .join(QStringLiteral("&nbsp;&nbsp; ")));
   auto* holder = new QWidget(this);
   stack_ = new QStackedLayout(holder);
   stack_->addWidget(offLabel_);
   auto* box = new QVBoxLayout(this);
   box->setContentsMargins(2, 2, 2, 2);
   box->addWidget(caption_);
+  box->addWidget(legend_);
   box->addWidget(holder, 1);
   box->addWidget(numbers_);
 }
@@ -66,15 +80,46 @@ void EnvelopePanel::setSurfaces(const std::vector<EnvelopePoint>& points, float 
 
 void EnvelopePanel::setMomentum(const QVector3D& h, const std::vector<QVector3D>& trail, double measure,
                                 double distance) {
+  auto same = [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); };
+  // The frame timer hands the newest values over every frame: unchanged ones redraw nothing.
+  if (h == h_ && trail == trail_ && same(measure, measure_) && same(distance, distance_) && momentumUpdates_ > 0)
+    return;
   h_ = h;
   trail_ = trail;
-  auto num = [](double v) { return std::isfinite(v) ? QString::number(v, 'g', 4) : QStringLiteral("—"); };
-  numbers_->setText(tr("H = (%1, %2, %3) N·m·s   |H| = %4 N·m·s\nsingularity measure m = %5   "
-                       "distance to nearest singular surface = %6 N·m·s")
+  measure_ = measure;
+  distance_ = distance;
+  ++momentumUpdates_;
+  // Engineering notation (exponent a multiple of 3): 3.6e-4 reads 360e-6, never 0.00.
+  auto num = [](double v) {
+    if (!std::isfinite(v)) return QStringLiteral("—");
+    if (v == 0.0) return QStringLiteral("0");
+    const double a = std::abs(v);
+    if (a >= 1e-3 && a < 1e4) return QString::number(v, 'g', 4);
+    const int e = static_cast<int>(std::floor(std::log10(a) / 3.0)) * 3;
+    return QStringLiteral("%1e%2").arg(QString::number(v / std::pow(10.0, e), 'g', 4)).arg(e);
+  };
+  numbers_->setText(tr("H = (%1, %2, %3) N·m·s   |H| = %4 N·m·s\nsingularity measure m = %5   ·   "
+                       "distance to the nearest singular surface d = %6 N·m·s")
                         .arg(num(h.x()), num(h.y()), num(h.z()), num(h.length()), num(measure), num(distance)));
   if (view_) view_->setMomentum(h_, trail_);
 }
 
 QString EnvelopePanel::numbersText() const { return numbers_->text(); }
+
+QString EnvelopePanel::legendText() const { return legend_->text(); }
+
+bool EnvelopePanel::exportImage(const QString& path, QString* error) {
+  if (!view_) {
+    if (error)
+      *error = available_ ? tr("%1: the 3D view has not been shown yet").arg(path)
+                          : tr("%1: the 3D view is off (%2); nothing to export").arg(path, reason_);
+    return false;
+  }
+  if (!path.endsWith(QLatin1String(".png"), Qt::CaseInsensitive)) {
+    if (error) *error = tr("%1: the 3D view exports as PNG only").arg(path);
+    return false;
+  }
+  return view_->exportImage(path, error);
+}
 
 }  // namespace cmg::widgets

@@ -2,13 +2,17 @@
 // The envelope viewer panel: hosts the 3D EnvelopeView when OpenGL is usable (checked with
 // probeOpenGl() before anything 3D is built; the view itself is created the first time the
 // panel is shown), otherwise a plain message saying why the 3D view is off. Either way it shows
-// the numbers: |H|, the singularity measure m = sqrt(det(A Aᵀ)) and the distance from H to the
-// nearest singular surface, plus the cluster's β and rotor momentum h.
+// the numbers: |H|, the singularity measure m = sqrt(det(A Aᵀ)) with the distance from H to the
+// nearest singular surface beside it, plus the cluster's β and rotor momentum h, and a colour
+// legend of the point classes (external envelope, internal elliptic, internal hyperbolic) and of
+// H (arrow from the origin) and its trail. setMomentum() with the values shown already does
+// nothing (no 3D redraw while idle).
 //
 // The panel is fed by the app (which computes the surfaces with the picosat rig's envelope code
 // whenever β or h change, and the momentum from telemetry each frame). Units: N*m*s, rad.
 // Thread: GUI thread.
 
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -41,6 +45,11 @@ class EnvelopePanel : public QWidget {
   void setMomentum(const QVector3D& h, const std::vector<QVector3D>& trail, double measure, double distance);
   std::size_t surfacePointCount() const { return points_.size(); }
   QString numbersText() const;
+  QString legendText() const;
+  /// Momentum updates that reached the 3D view (tests: none while nothing changes).
+  int momentumUpdates() const { return momentumUpdates_; }
+  /// PNG of the 3D view; false (and *error says why) without a 3D view or for another format.
+  bool exportImage(const QString& path, QString* error = nullptr);
 
  protected:
   void showEvent(QShowEvent* event) override;
@@ -55,6 +64,9 @@ class EnvelopePanel : public QWidget {
   QLabel* offLabel_;
   QLabel* numbers_;
   QLabel* caption_;
+  QLabel* legend_;
+  double measure_ = NAN, distance_ = NAN;
+  int momentumUpdates_ = 0;
   std::vector<EnvelopePoint> points_;
   float range_ = 1.0f;
   QVector3D h_;
