@@ -4,6 +4,7 @@ add_library(cmg_gui STATIC
   event_text.cpp
   run_controller.cpp
   rig_views.cpp
+  plot_presets.cpp
   envelope_feeder.cpp
   run_library.cpp
   status_panel.cpp

@@ -143,8 +143,8 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
     if (!error.isEmpty()) showError(tr("Run not opened"), error);
   });
   connect(runs_, &widgets::RunsPanel::clearOverlayRequested, this, [this] {
-    plots_->setOverlay(nullptr, nullptr, QString());
-    overlay_.reset();
+    plots_->clearOverlays();
+    overlays_.clear();
     runs_->setOverlayLabel(QString());
   });
   connect(runs_, &widgets::RunsPanel::exportRequested, this, [this](const QString& dir, const QString& path) {
@@ -265,11 +265,14 @@ QString MainWindow::overlayRun(const QString& dir) {
   QString error;
   auto loaded = loadRun(dir, &error);
   if (!loaded) return error;
-  // Replace the old overlay only after the plots point at the new one.
-  plots_->setOverlay(loaded->buffer.get(), &loaded->layout, loaded->id);
-  overlay_ = std::move(loaded);
-  runs_->setOverlayLabel(tr("overlay: %1 (dashed)").arg(overlay_->id));
-  log_->append(-1, widgets::EventLog::Level::Info, tr("overlay: run %1").arg(overlay_->id));
+  // Added to the overlays shown (each run its own colours); a run of another rig is refused.
+  if (!plots_->addOverlay(loaded->buffer.get(), &loaded->layout, loaded->id, loaded->rig, &error)) return error;
+  if (plots_->overlayCount() == 1) overlays_.clear();  // the plots dropped older ones (rig switch)
+  overlays_.push_back(std::move(loaded));
+  QStringList ids;
+  for (const auto& o : overlays_) ids << o->id;
+  runs_->setOverlayLabel(tr("overlay: %1 (dashed)").arg(ids.join(", ")));
+  log_->append(-1, widgets::EventLog::Level::Info, tr("overlay: run %1").arg(overlays_.back()->id));
   return {};
 }
 

@@ -7,6 +7,7 @@
 // Thread: GUI thread.
 
 #include <memory>
+#include <vector>
 
 #include <QMainWindow>
 #include <QString>
@@ -55,7 +56,8 @@ class MainWindow : public QMainWindow {
   widgets::EnvelopePanel* envelopePanel() const { return envelope_; }
   StatusPanel* statusPanel() const { return status_; }
   widgets::RunsPanel* runsPanel() const { return runs_; }
-  /// Overlays the recorded run at `dir` on the live strip charts. Returns "" or the error.
+  /// Adds the recorded run at `dir` to the overlays of the plots (strip charts and XY plots, each
+  /// run its own colours); a run of another rig is refused. Returns "" or the error.
   QString overlayRun(const QString& dir);
   void refreshRuns();
 
@@ -83,7 +85,7 @@ class MainWindow : public QMainWindow {
   widgets::EventLog* log_;
   widgets::EnvelopePanel* envelope_;
   widgets::RunsPanel* runs_;
-  std::unique_ptr<LoadedRun> overlay_;
+  std::vector<std::unique_ptr<LoadedRun>> overlays_;  // each its own colours on the plots
   StatusPanel* status_;
   std::unique_ptr<EnvelopeFeeder> feeder_;
   QComboBox* rigBox_;

@@ -5,6 +5,9 @@
 #include <QObject>
 #include <QTabWidget>
 
+#include "app/gui/plot_presets.h"
+#include "widgets/strip_chart.h"
+
 namespace cmg::app {
 
 namespace {
@@ -15,25 +18,15 @@ QPolygonF rectangle(double a, double b) {
 
 void setupRigPlots(widgets::PlotTabs* tabs, const QString& rig) {
   tabs->clearTabs();
-  if (rig == QLatin1String("ecp750")) {
-    tabs->addStripTab(QObject::tr("Angles q1 q2 η"), {{"q1"}, {"q2"}, {"q4"}});
-    tabs->addXyTab(QObject::tr(kBaseSpaceTab), "q1", "q2", 0.0);
-    tabs->addStripTab(QObject::tr("Rates && torques"), {{"w1", "w2", "w4"}, {"T1", "T2"}});
-    tabs->addStripTab(QObject::tr("Phase loop"), {{"gp.predicted_dq4", "gp.achieved_dq4"}, {"gp.leg", "gp.loops"}, {"p4"}});
-  } else if (rig == QLatin1String("gyrobike")) {
-    tabs->addStripTab(QObject::tr("Roll && gimbal"), {{"phi"}, {"alpha", "alpha_est"}, {"alpha_dot_cmd", "alpha_dot"}});
-    tabs->addXyTab(QObject::tr("Phase portrait φ–α"), "phi", "alpha", 20.0);
-    tabs->addXyTab(QObject::tr("Roll phase φ–φ̇"), "phi", "phi_dot", 20.0);
-    tabs->addStripTab(QObject::tr("Sim vs sensors"), {{"phi", "plant.phi"}, {"alpha", "plant.alpha", "plant.beta"}});
-  } else if (rig == QLatin1String("picosat")) {
-    tabs->addStripTab(QObject::tr("Attitude"), {{"yaw", "pitch", "roll"}, {"att_err_deg"}, {"wx", "wy", "wz"}});
-    tabs->addStripTab(QObject::tr("Gimbals δ"), {{"delta1", "delta2", "delta3", "delta4"},
-                                                 {"delta_dot1", "delta_dot2", "delta_dot3", "delta_dot4"}});
-    tabs->addStripTab(QObject::tr("Momentum && singularity"), {{"Hx", "Hy", "Hz"}, {"sing_measure", "h_sat"}, {"sing_dist"}});
-    tabs->addXyTab(QObject::tr("δ1–δ3"), "delta1", "delta3", 30.0);
-    tabs->addXyTab(QObject::tr("δ2–δ4"), "delta2", "delta4", 30.0);
+  tabs->setRig(rig);
+  for (const PlotPreset& p : plotPresets(rig)) {
+    if (p.kind == PlotPreset::Kind::Xy) {
+      tabs->addXyTab(p.title, p.x, p.y, p.trail_s);
+      continue;
+    }
+    for (widgets::StripChart* chart : tabs->addStripTab(p.title, p.charts))
+      for (auto it = p.labels.begin(); it != p.labels.end(); ++it) chart->setSignalLabel(it.key(), it.value());
   }
-  tabs->addStripTab(QObject::tr("Loop timing"), {{"loop.jitter"}, {"loop.compute"}});
   tabs->tabs()->setCurrentIndex(0);
 }
 

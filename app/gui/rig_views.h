@@ -18,7 +18,7 @@ inline const char* kBaseSpaceTab = "Base space q1–q2";
 /// Title of the picosat 3D momentum-envelope tab (the envelope panel, owned by the window).
 inline const char* kEnvelopeTab = "Envelope 3D";
 
-/// Replaces the tabs with the rig's default strip charts and XY plots.
+/// Replaces the tabs with the rig's default strip charts and XY plots (plot_presets.h).
 void setupRigPlots(widgets::PlotTabs* tabs, const QString& rig);
 
 /// ECP 750: the rectangle (0,0)→(a,0)→(a,b)→(0,b)→(0,0) in (q1, q2), rad, with

@@ -34,6 +34,7 @@ std::unique_ptr<LoadedRun> loadRun(const QString& dir, QString* error, std::size
     const core::RunLog run = core::openRun(dir.toStdString());
     auto out = std::make_unique<LoadedRun>();
     out->id = QString::fromStdString(run.id);
+    out->rig = QString::fromStdString(core::describeRun(run).value("rig", ""));
     for (std::size_t i = 0; i < run.signals.size(); ++i)
       out->layout.add(run.signals[i], i < run.units.size() ? run.units[i] : std::string(), "recorded");
     const std::size_t frames = static_cast<std::size_t>(std::min<std::uint64_t>(run.frames, maxFrames));

@@ -18,6 +18,7 @@ namespace cmg::app {
 
 struct LoadedRun {
   QString id;
+  QString rig;  ///< the rig it was recorded on (meta.json), "" when not recorded
   core::SignalLayout layout;
   std::unique_ptr<widgets::TelemetryBuffer> buffer;
 };

@@ -346,9 +346,9 @@ void MainWindowTest::fileMenuExportsCurrentPlot() {
   answerNextFileDialog(dir.filePath("angles.csv"), &dialogSeen);
   action->trigger();
   QVERIFY(dialogSeen);
-  QFile first(dir.filePath("angles-1.csv"));  // a tab of three charts: one file per chart
+  QFile first(dir.filePath("angles.csv"));  // a tab of three charts: one file for the tab
   QVERIFY(first.open(QIODevice::ReadOnly));
-  QVERIFY(first.readLine().startsWith("t"));
+  QCOMPARE(first.readLine().trimmed(), QByteArray("t,q1,q2,q4"));
   QVERIFY(first.readAll().count('\n') > 10);
   if (!run->runEnded()) run->abort();
   QTRY_VERIFY_WITH_TIMEOUT(run->runEnded(), 20000);

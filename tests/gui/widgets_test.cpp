@@ -119,7 +119,7 @@ void WidgetsTest::stripChartExportsVisibleRangeAsCsv() {
   QFile f(csv);
   QVERIFY(f.open(QIODevice::ReadOnly));
   const QStringList lines = QString::fromUtf8(f.readAll()).split('\n', Qt::SkipEmptyParts);
-  QCOMPARE(lines.first(), QString("t[s],q1[rad]"));
+  QCOMPARE(lines.first(), QString("t,q1"));  // the run CSV's header (run_export.h)
   QCOMPARE(lines.size(), 1 + 1001);  // 39.99 .. 49.99 s inclusive at 100 Hz
   QVERIFY(chart.exportImage(dir.filePath("p.png"), &error));
   QVERIFY(chart.exportImage(dir.filePath("p.svg"), &error));
