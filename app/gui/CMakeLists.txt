@@ -10,6 +10,7 @@ add_library(cmg_gui STATIC
   window_layout.cpp
   help_dialogs.cpp
   rig_views.cpp
+  plot_presets.cpp
   envelope_feeder.cpp
   run_library.cpp
   status_panel.cpp
