@@ -102,27 +102,19 @@ bool SafetySupervisor::latch(FaultCode code, std::int64_t limit, std::uint64_t t
                              double value, double bound) noexcept {
   if (state_ != SafetyState::Normal) return false;
   state_ = SafetyState::Stopping;
-  fault_ = code;
-  ++tripTotal_;
-  if (tripCount_ < kMaxTrips) {
-    TripRecord& r = trips_[tripCount_];
-    r = TripRecord{};
-    r.code = code;
-    r.limit = limit;
-    r.tick = tick;
-    r.t = t;
-    r.value = value;
-    r.bound = bound;
-    current_ = tripCount_++;
-  } else {
-    current_ = kMaxTrips;
-  }
+  record(code, limit, tick, t, value, bound);
   return true;
 }
 
 bool SafetySupervisor::escalate(FaultCode code, std::int64_t detail, std::uint64_t tick,
                                 double t, double value, double bound) noexcept {
   if (state_ != SafetyState::Stopping) return false;
+  record(code, detail, tick, t, value, bound);
+  return true;
+}
+
+void SafetySupervisor::record(FaultCode code, std::int64_t detail, std::uint64_t tick, double t,
+                              double value, double bound) noexcept {
   fault_ = code;
   ++tripTotal_;
   if (tripCount_ < kMaxTrips) {
@@ -138,7 +130,6 @@ bool SafetySupervisor::escalate(FaultCode code, std::int64_t detail, std::uint64
   } else {
     current_ = kMaxTrips;
   }
-  return true;
 }
 
 void SafetySupervisor::noteSafeReached(std::uint64_t tick, double t) noexcept {

@@ -135,6 +135,9 @@ class SafetySupervisor {
   nlohmann::json tripsJson(const std::vector<std::string>& sensors = {}) const;
 
  private:
+  /// Makes `code` the current fault and appends its trip record (drops it past kMaxTrips).
+  void record(FaultCode code, std::int64_t detail, std::uint64_t tick, double t, double value,
+              double bound) noexcept;
   std::vector<LimitSpec> limits_;
   std::vector<std::size_t> signalIndex_;
   std::vector<std::size_t> paramIndex_;
