@@ -6,8 +6,16 @@ build="${CMGLAB_BUILD_DIR:-$here/build}"
 jobs="${CMGLAB_JOBS:-$(nproc)}"
 generator=()
 command -v ninja >/dev/null 2>&1 && generator=(-G Ninja)
+# ccache when present: a rebuild of an unchanged file (another checkout, CI's fresh clone on the
+# same machine) is a cache hit. Paths are hashed relative to the checkout, so clones share.
+launcher=()
+if command -v ccache >/dev/null 2>&1; then
+  export CCACHE_BASEDIR="$here"
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+fi
 if [ ! -f "$build/CMakeCache.txt" ]; then
-  cmake -S "$here" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo "$@"
+  cmake -S "$here" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    "${launcher[@]}" "$@"
 else
   cmake -S "$here" -B "$build" "$@" >/dev/null
 fi

@@ -4,7 +4,7 @@
 set -euo pipefail
 
 PACKAGES=(
-  build-essential cmake ninja-build pkg-config git
+  build-essential cmake ninja-build pkg-config git ccache
   qtbase5-dev libqt5opengl5-dev libqwt-qt5-dev libqt5datavisualization5-dev libqt5svg5-dev
   libeigen3-dev libboost-dev libboost-system-dev nlohmann-json3-dev libcli11-dev libmatio-dev
   libgtest-dev libgmock-dev libbenchmark-dev
