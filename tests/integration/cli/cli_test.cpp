@@ -124,6 +124,10 @@ struct BadInput {
 
 class CliBadInput : public ::testing::TestWithParam<BadInput> {};
 
+// gtest_discover_tests puts the printed parameter into the ctest name ("# GetParam() = ..."):
+// print the case's name, not its bytes.
+[[maybe_unused]] void PrintTo(const BadInput& c, std::ostream* os) { *os << c.name; }
+
 TEST_P(CliBadInput, ExitsTwoNamingTheCulprit) {
   auto r = run(GetParam().args);
   EXPECT_EQ(r.status, 2) << r.output;

@@ -2,6 +2,8 @@
 // link, and errors are reported bounded and once.
 #include <gtest/gtest.h>
 
+#include <ostream>
+
 #include "tests/integration/link/link_harness.h"
 
 namespace cmg::linktest {
@@ -81,6 +83,10 @@ struct HelloTimeoutCase {
 };
 
 class LinkHelloTimeout : public ::testing::TestWithParam<HelloTimeoutCase> {};
+
+// gtest_discover_tests puts the printed parameter into the ctest name ("# GetParam() = ..."):
+// print the case's name, not its bytes.
+[[maybe_unused]] void PrintTo(const HelloTimeoutCase& c, std::ostream* os) { *os << c.name; }
 
 TEST_P(LinkHelloTimeout, TheMessageNamesWhatTheDecoderSaw) {
   Emulator emu("ecp750", {}, std::string("hello-") + GetParam().name);

@@ -17,6 +17,8 @@
 #include <unistd.h>
 
 #include <gtest/gtest.h>
+
+#include <ostream>
 #include <nlohmann/json.hpp>
 
 namespace {
@@ -184,6 +186,10 @@ std::string sequenceWithSetpoint(const std::string& dir) {
 }
 
 class safety_CliBadInput : public ::testing::TestWithParam<BadInput> {};
+
+// gtest_discover_tests puts the printed parameter into the ctest name ("# GetParam() = ..."):
+// print the case's name, not its bytes.
+[[maybe_unused]] void PrintTo(const BadInput& c, std::ostream* os) { *os << c.name; }
 
 TEST_P(safety_CliBadInput, ExitsTwoNamingTheOptionAndTheValue) {
   const Result r = run(GetParam().args);

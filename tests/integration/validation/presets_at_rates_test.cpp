@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <ostream>
+
 #include "core/common/resource_paths.h"
 #include "core/runtime/headless_run.h"
 
@@ -32,6 +34,12 @@ std::vector<PresetAtRate> allCases() {
 }
 
 class PresetVerdict : public ::testing::TestWithParam<PresetAtRate> {};
+
+// gtest_discover_tests puts the printed parameter into the ctest name ("# GetParam() = ..."):
+// print the case's name, not its bytes.
+[[maybe_unused]] void PrintTo(const PresetAtRate& c, std::ostream* os) {
+  *os << c.rig << " " << c.file << " at " << c.rateHz << " Hz";
+}
 
 TEST_P(PresetVerdict, PassesEveryCheck) {
   const PresetAtRate& c = GetParam();

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <ostream>
+
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -89,6 +91,10 @@ struct BadFile {
 };
 
 class MalformedRigFile : public ::testing::TestWithParam<BadFile> {};
+
+// gtest_discover_tests puts the printed parameter into the ctest name ("# GetParam() = ..."):
+// print the case's name, not its bytes.
+[[maybe_unused]] void PrintTo(const BadFile& c, std::ostream* os) { *os << c.name; }
 
 TEST_P(MalformedRigFile, NamesFileLineAndField) {
   const std::string path = writeTemp("bad.json", GetParam().text);
