@@ -48,8 +48,8 @@ void list(const RunsOptions& o) {
     const auto d = core::describeRun(r);
     std::printf("%-34s %-9s %-12s %-21s %10llu %9.3f\n", r.id.c_str(),
                 d["rig"].get<std::string>().c_str(), r.status.c_str(),
-                d["start"].get<std::string>().c_str(),
-                static_cast<unsigned long long>(r.frames), d["duration_s"].get<double>());
+                d["start"].get<std::string>().c_str(), static_cast<unsigned long long>(r.frames),
+                d["duration_s"].get<double>());
     for (const auto& p : r.problems) std::printf("  ! %s\n", p.c_str());
   }
   // Damaged runs are listed, never allowed to hide the others: one line each with the reason.
@@ -60,8 +60,9 @@ void list(const RunsOptions& o) {
 }
 
 nlohmann::json damageJson(const core::BlockDamage& d) {
-  return {{"block", d.block},           {"offset", d.offset}, {"bytes", d.bytes},
-          {"first_frame", d.firstFrame}, {"frames", d.frames}, {"what", d.what},
+  return {{"block", d.block},       {"offset", d.offset},
+          {"bytes", d.bytes},       {"first_frame", d.firstFrame},
+          {"frames", d.frames},     {"what", d.what},
           {"message", d.describe()}};
 }
 
@@ -185,8 +186,7 @@ void addRunsCommand(CLI::App& root, CommandContext& context) {
   showCmd->callback([o, &context] { context.exitCode = show(*o); });
 
   CLI::App* exportCmd = runs->add_subcommand("export", "Export a run to CSV or MATLAB .mat");
-  exportCmd->add_option("run", o->run, "Run id, unique prefix, 'latest' or directory")
-      ->required();
+  exportCmd->add_option("run", o->run, "Run id, unique prefix, 'latest' or directory")->required();
   exportCmd->add_option("--format", o->format, "csv | mat")->capture_default_str();
   exportCmd->add_option("--out", o->out, "Output file")->required();
   addRunsDir(exportCmd, *o);

@@ -6,7 +6,8 @@
 namespace cmg::core {
 namespace {
 
-static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the 8-byte fold assumes little-endian loads");
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
+              "the 8-byte fold assumes little-endian loads");
 
 using Tables = std::array<std::array<std::uint32_t, 256>, 8>;
 

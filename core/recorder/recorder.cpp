@@ -32,7 +32,9 @@ std::string utcStamp(const char* format) {
   return buf;
 }
 
-std::string errnoText(int err) { return std::strerror(err); }
+std::string errnoText(int err) {
+  return std::strerror(err);
+}
 
 std::string mib(std::uint64_t bytes) {
   char buf[32];
@@ -63,7 +65,9 @@ std::string writeFileAtomically(const fs::path& path, const std::string& text) {
 
 }  // namespace
 
-std::string utcNowIso() { return utcStamp("%Y-%m-%dT%H:%M:%SZ"); }
+std::string utcNowIso() {
+  return utcStamp("%Y-%m-%dT%H:%M:%SZ");
+}
 
 std::string defaultRunsDir() {
   const char* xdg = std::getenv("XDG_DATA_HOME");
@@ -73,8 +77,7 @@ std::string defaultRunsDir() {
   return ".cmglab/runs";
 }
 
-bool filesystemSpace(const std::string& path, std::uint64_t* freeBytes,
-                     std::uint64_t* totalBytes) {
+bool filesystemSpace(const std::string& path, std::uint64_t* freeBytes, std::uint64_t* totalBytes) {
   struct statvfs s {};
   if (::statvfs(path.c_str(), &s) != 0) return false;
   // f_bavail: what an unprivileged writer may still use (root could eat into the filesystem's
@@ -91,12 +94,11 @@ std::uint64_t defaultReserve(std::uint64_t totalBytes) {
 std::uint64_t runSizeCap(double expected_s, double period_s, std::size_t width) {
   if (!std::isfinite(expected_s) || !(period_s > 0)) return kOpenEndedRunCap;
   const double frames = (2.0 * std::max(0.0, expected_s) + 60.0) / period_s;
-  const double bytes = frames * (8.0 * static_cast<double>(width) +
-                                 static_cast<double>(kBlockHeaderBytes)) +
-                       4.0 * 1024 * 1024;
-  return bytes >= static_cast<double>(kOpenEndedRunCap)
-             ? kOpenEndedRunCap
-             : static_cast<std::uint64_t>(bytes);
+  const double bytes =
+      frames * (8.0 * static_cast<double>(width) + static_cast<double>(kBlockHeaderBytes)) +
+      4.0 * 1024 * 1024;
+  return bytes >= static_cast<double>(kOpenEndedRunCap) ? kOpenEndedRunCap
+                                                        : static_cast<std::uint64_t>(bytes);
 }
 
 double expectedRunTime(double duration_s, const Sequence* sequence) {
@@ -106,8 +108,8 @@ double expectedRunTime(double duration_s, const Sequence* sequence) {
   }
   double total = 0.0;
   for (const StepSpec& step : sequence->steps) {
-    const double t = std::isfinite(step.duration_s) ? step.duration_s + step.holdFor_s
-                                                    : step.timeout_s;
+    const double t =
+        std::isfinite(step.duration_s) ? step.duration_s + step.holdFor_s : step.timeout_s;
     if (!std::isfinite(t)) return std::numeric_limits<double>::infinity();
     const double iterations =
         step.block >= 0 && static_cast<std::size_t>(step.block) < sequence->blocks.size()
@@ -125,11 +127,16 @@ std::uint64_t parseByteSize(const std::string& text, const std::string& what) {
   double scale = 1.0;
   if (end && *end) {
     const std::string unit = end;
-    if (unit == "k" || unit == "K") scale = 1024.0;
-    else if (unit == "M") scale = 1024.0 * 1024;
-    else if (unit == "G") scale = 1024.0 * 1024 * 1024;
-    else if (unit == "T") scale = 1024.0 * 1024 * 1024 * 1024;
-    else scale = -1.0;
+    if (unit == "k" || unit == "K")
+      scale = 1024.0;
+    else if (unit == "M")
+      scale = 1024.0 * 1024;
+    else if (unit == "G")
+      scale = 1024.0 * 1024 * 1024;
+    else if (unit == "T")
+      scale = 1024.0 * 1024 * 1024 * 1024;
+    else
+      scale = -1.0;
   }
   if (text.empty() || end == text.c_str() || scale < 0 || !std::isfinite(v) || v < 0 ||
       errno == ERANGE || v * scale > 1.8e19)
@@ -143,9 +150,9 @@ RecordErrorPolicy parseRecordErrorPolicy(const std::string& text, const std::str
   throw InputError(what + " '" + text + "': expected stop or continue");
 }
 
-Recorder::Recorder(const std::string& runsDir, const RunInfoInput& info,
-                   const SignalLayout& layout, const ParameterRegistry& params, EventNames names,
-                   TelemetryConsumer& consumer, const RecorderLimits& limits)
+Recorder::Recorder(const std::string& runsDir, const RunInfoInput& info, const SignalLayout& layout,
+                   const ParameterRegistry& params, EventNames names, TelemetryConsumer& consumer,
+                   const RecorderLimits& limits)
     : consumer_(consumer), names_(std::move(names)) {
   width_ = layout.size() + FrameQueue::kFirstSignal;
   if (consumer.frames().width() != width_)
@@ -179,7 +186,8 @@ Recorder::Recorder(const std::string& runsDir, const RunInfoInput& info,
   }
 
   nlohmann::json signals = nlohmann::json::array();
-  for (const SignalSpec& s : layout.specs()) signals.push_back({{"name", s.name}, {"unit", s.unit}});
+  for (const SignalSpec& s : layout.specs())
+    signals.push_back({{"name", s.name}, {"unit", s.unit}});
   meta_ = {{"format", "cmglab-run"},
            {"format_version", kFramesVersion},
            {"id", id_},
@@ -262,8 +270,8 @@ void Recorder::fail(const std::string& reason, const std::string& file,
   // Say so in the run log itself when there is still room (always for "reserve" and
   // "size_cap": the check runs before the space is used).
   if (eventsFile_) {
-    nlohmann::json e = {{"tick", lastTick_},   {"t", lastT_},     {"type", "recording_stopped"},
-                        {"reason", reason},    {"file", file},    {"message", message},
+    nlohmann::json e = {{"tick", lastTick_},        {"t", lastT_},  {"type", "recording_stopped"},
+                        {"reason", reason},         {"file", file}, {"message", message},
                         {"frames", failure_.frames}};
     std::fputs(pendingEvents_.c_str(), eventsFile_);
     std::fputs((e.dump() + "\n").c_str(), eventsFile_);
@@ -289,8 +297,7 @@ bool Recorder::writeBlock() {
     return false;
   }
   std::uint64_t freeBytes = 0;
-  if (reserve_ > 0 && filesystemSpace(dir_, &freeBytes, nullptr) &&
-      freeBytes < reserve_ + total) {
+  if (reserve_ > 0 && filesystemSpace(dir_, &freeBytes, nullptr) && freeBytes < reserve_ + total) {
     fail("reserve", dir_,
          dir_ + ": " + mib(freeBytes) + " free, the recording's free-space reserve is " +
              mib(reserve_) + "; recording stopped");
@@ -411,9 +418,8 @@ void Recorder::writerLoop() {
 
 nlohmann::json Recorder::recordingJson() const {
   if (!failed()) return {{"complete", true}, {"frames", framesWritten()}};
-  return {{"complete", false},         {"reason", failure_.reason},
-          {"file", failure_.file},     {"message", failure_.message},
-          {"frames", failure_.frames}, {"t", failure_.t}};
+  return {{"complete", false},           {"reason", failure_.reason}, {"file", failure_.file},
+          {"message", failure_.message}, {"frames", failure_.frames}, {"t", failure_.t}};
 }
 
 void Recorder::finish(const std::string& status, const nlohmann::json& summary) {
@@ -432,13 +438,15 @@ void Recorder::finish(const std::string& status, const nlohmann::json& summary) 
     const bool framesOk = std::fclose(framesFile_) == 0;
     const int err = errno;
     framesFile_ = nullptr;
-    if (!framesOk) fail("write_failed", framesPath_, framesPath_ + ": close failed (" + errnoText(err) + ")");
+    if (!framesOk)
+      fail("write_failed", framesPath_, framesPath_ + ": close failed (" + errnoText(err) + ")");
   }
   if (!failed()) {
     const bool eventsOk = std::fclose(eventsFile_) == 0;
     const int err = errno;
     eventsFile_ = nullptr;
-    if (!eventsOk) fail("write_failed", eventsPath_, eventsPath_ + ": close failed (" + errnoText(err) + ")");
+    if (!eventsOk)
+      fail("write_failed", eventsPath_, eventsPath_ + ": close failed (" + errnoText(err) + ")");
   }
   closeFiles();
   meta_["status"] = status;

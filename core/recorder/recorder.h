@@ -92,9 +92,9 @@ RecordErrorPolicy parseRecordErrorPolicy(const std::string& text, const std::str
 
 /// Why and where a recording stopped early.
 struct RecordingFailure {
-  std::string reason;   ///< "write_failed" | "reserve" | "size_cap" | "meta_failed"
-  std::string file;     ///< the file (or filesystem) concerned
-  std::string message;  ///< one line naming the file and the cause
+  std::string reason;        ///< "write_failed" | "reserve" | "size_cap" | "meta_failed"
+  std::string file;          ///< the file (or filesystem) concerned
+  std::string message;       ///< one line naming the file and the cause
   std::uint64_t frames = 0;  ///< frames on disk when it stopped
   double t = 0.0;            ///< run time of the last frame on disk, s
 };
@@ -157,15 +157,15 @@ class Recorder {
   std::FILE* framesFile_ = nullptr;
   std::FILE* eventsFile_ = nullptr;
   std::size_t width_ = 0;
-  std::size_t blockCapacity_ = 1;   // frames per block
-  std::vector<double> block_;       // the open block's records (writer thread)
+  std::size_t blockCapacity_ = 1;  // frames per block
+  std::vector<double> block_;      // the open block's records (writer thread)
   std::size_t blockFrames_ = 0;
-  std::string pendingEvents_;       // event lines not yet handed to stdio
-  std::uint64_t bytes_ = 0;         // bytes in frames.bin + events.jsonl (writer thread)
+  std::string pendingEvents_;  // event lines not yet handed to stdio
+  std::uint64_t bytes_ = 0;    // bytes in frames.bin + events.jsonl (writer thread)
   std::uint64_t reserve_ = 0;
   std::uint64_t maxBytes_ = kOpenEndedRunCap;
-  double lastT_ = 0.0;              // run time of the last frame written to disk
-  std::uint64_t lastTick_ = 0;      // and its tick
+  double lastT_ = 0.0;          // run time of the last frame written to disk
+  std::uint64_t lastTick_ = 0;  // and its tick
   std::thread thread_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> failed_{false};

@@ -40,7 +40,9 @@ std::string writeTextFile(const std::string& path, const std::string& text);
 /// `out` in the format above (with the trailing newline). `out` must have room for
 /// csvRowMaxBytes(width) characters; returns the end. The formatting exportCsv uses.
 char* formatCsvRow(const double* frame, std::size_t width, char* out) noexcept;
-inline constexpr std::size_t csvRowMaxBytes(std::size_t width) { return 32 * width + 2; }
+inline constexpr std::size_t csvRowMaxBytes(std::size_t width) {
+  return 32 * width + 2;
+}
 
 /// The MATLAB variable names exportMat uses for `signals` (same order).
 std::vector<std::string> matVariableNames(const std::vector<std::string>& signals);

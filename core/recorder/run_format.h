@@ -41,12 +41,12 @@ inline constexpr std::uint32_t kFramesVersionPlain = 1;
 inline constexpr std::uint32_t kFramesHeaderBytes = 64;
 
 struct FramesHeader {
-  char magic[8];               ///< kFramesMagic
-  std::uint32_t version;       ///< kFramesVersion (or 1 for an older recording)
-  std::uint32_t width;         ///< doubles per record (signals + 2)
-  std::uint32_t signalCount;   ///< signals per record
+  char magic[8];              ///< kFramesMagic
+  std::uint32_t version;      ///< kFramesVersion (or 1 for an older recording)
+  std::uint32_t width;        ///< doubles per record (signals + 2)
+  std::uint32_t signalCount;  ///< signals per record
   std::uint32_t reserved0;
-  double period_s;             ///< control period
+  double period_s;  ///< control period
   char reserved[kFramesHeaderBytes - 32];
 };
 static_assert(sizeof(FramesHeader) == kFramesHeaderBytes, "frames header is 64 bytes");

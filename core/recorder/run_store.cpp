@@ -11,8 +11,8 @@
 #include <sstream>
 #include <tuple>
 
-#include <sys/types.h>
 #include <signal.h>
+#include <sys/types.h>
 
 #include "core/common/crc32c.h"
 #include "core/common/errors.h"
@@ -216,8 +216,8 @@ RunLog openRun(const std::string& dir) {
   const double pid = m.number("pid", 0.0);
   if (run.status == "running" && !processAlive(static_cast<long>(pid))) run.status = "interrupted";
   run.period_s = m.number("period_s", 0.0);
-  for (const char* key : {"rig", "device", "sequence", "sequence_file", "start", "end",
-                          "cmglab_version"})
+  for (const char* key :
+       {"rig", "device", "sequence", "sequence_file", "start", "end", "cmglab_version"})
     m.text(key, "");
   m.number("frames", 0.0);
   m.objectOrAbsent("parameters");
@@ -374,14 +374,15 @@ RunScan scanRuns(const std::string& runsDir) {
     const std::string sa = startOf(a), sb = startOf(b);
     return std::tie(sa, baseA, nA) < std::tie(sb, baseB, nB);
   });
-  std::sort(scan.damaged.begin(), scan.damaged.end(),
-            [](const DamagedRun& a, const DamagedRun& b) {
-              return splitSuffix(a.id) < splitSuffix(b.id);
-            });
+  std::sort(scan.damaged.begin(), scan.damaged.end(), [](const DamagedRun& a, const DamagedRun& b) {
+    return splitSuffix(a.id) < splitSuffix(b.id);
+  });
   return scan;
 }
 
-std::vector<RunLog> listRuns(const std::string& runsDir) { return scanRuns(runsDir).runs; }
+std::vector<RunLog> listRuns(const std::string& runsDir) {
+  return scanRuns(runsDir).runs;
+}
 
 std::string resolveRun(const std::string& runsDir, const std::string& ref) {
   std::error_code ec;
@@ -390,8 +391,9 @@ std::string resolveRun(const std::string& runsDir, const std::string& ref) {
   if (ref == "latest") {
     if (scan.runs.empty())
       throw InputError("no readable runs in " + runsDir +
-                       (scan.damaged.empty() ? "" : " (" + std::to_string(scan.damaged.size()) +
-                                                        " damaged: see 'cmglab runs list')"));
+                       (scan.damaged.empty() ? ""
+                                             : " (" + std::to_string(scan.damaged.size()) +
+                                                   " damaged: see 'cmglab runs list')"));
     return scan.runs.back().dir;
   }
   std::vector<std::pair<std::string, std::string>> hits;  // (id, dir)

@@ -50,12 +50,12 @@ struct RunLog {
   std::string status;                ///< meta status, or "interrupted" (see above)
   std::vector<std::string> signals;  ///< frame signal names (after tick and t)
   std::vector<std::string> units;
-  std::size_t width = 0;             ///< doubles per record (signals + 2)
+  std::size_t width = 0;  ///< doubles per record (signals + 2)
   double period_s = 0.0;
-  std::uint64_t frames = 0;          ///< records in frames.bin (in blocks with intact headers)
-  bool tornTail = false;             ///< frames.bin ends in a partial block / record
-  std::uint32_t formatVersion = 0;   ///< frames.bin format (1: plain records, no CRC)
-  std::vector<FrameBlock> blocks;    ///< format 2: the blocks, in file order
+  std::uint64_t frames = 0;         ///< records in frames.bin (in blocks with intact headers)
+  bool tornTail = false;            ///< frames.bin ends in a partial block / record
+  std::uint32_t formatVersion = 0;  ///< frames.bin format (1: plain records, no CRC)
+  std::vector<FrameBlock> blocks;   ///< format 2: the blocks, in file order
   /// Regions of frames.bin without a readable block header (skipped when reading).
   std::vector<BlockDamage> headerDamage;
   /// Non-fatal problems found while opening ("events.jsonl: missing", header damage), one line
@@ -69,9 +69,9 @@ RunLog openRun(const std::string& dir);
 
 /// What readFrames found.
 struct FrameReadReport {
-  std::uint64_t framesRead = 0;       ///< frames passed to `row`
-  bool checked = false;               ///< every block read had a CRC (format 2)
-  std::vector<BlockDamage> damaged;   ///< blocks with a CRC mismatch, and header damage in range
+  std::uint64_t framesRead = 0;      ///< frames passed to `row`
+  bool checked = false;              ///< every block read had a CRC (format 2)
+  std::vector<BlockDamage> damaged;  ///< blocks with a CRC mismatch, and header damage in range
   bool ok() const { return damaged.empty(); }
 };
 

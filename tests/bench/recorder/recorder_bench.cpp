@@ -85,8 +85,10 @@ void CsvRows(benchmark::State& state) {
   const std::size_t width = ecpRun().width, n = frames.size() / width;
   std::FILE* f = devNull();
   for (auto _ : state) {
-    if (toChars) toCharsRows(f, frames.data(), n, width);
-    else printfRows(f, frames.data(), n, width);
+    if (toChars)
+      toCharsRows(f, frames.data(), n, width);
+    else
+      printfRows(f, frames.data(), n, width);
     std::fflush(f);
   }
   std::fclose(f);

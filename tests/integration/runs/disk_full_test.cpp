@@ -21,8 +21,8 @@ TEST(runs_DiskFull, ExportsToDevFullExitNonZeroNamingTheFile) {
   const std::string runs = makeTempDir("cmglab-runs");
   ASSERT_FALSE(recordEcpRun(runs, 2.0).empty());
   for (const char* format : {"csv", "mat"}) {
-    const CliResult r = cmglab({"runs", "export", "latest", "--format", format, "--out",
-                                "/dev/full", "--runs-dir", runs});
+    const CliResult r = cmglab(
+        {"runs", "export", "latest", "--format", format, "--out", "/dev/full", "--runs-dir", runs});
     EXPECT_EQ(r.status, 2) << format << ": " << r.err;
     EXPECT_NE(r.err.find("/dev/full"), std::string::npos) << format << ": " << r.err;
     EXPECT_NE(r.err.find("write failed"), std::string::npos) << format << ": " << r.err;
@@ -130,8 +130,8 @@ TEST(runs_DiskFull, ASizeCapStopsTheRecordingAtTheGivenSize) {
   const std::string dir = s["run_dir"];
   EXPECT_LE(fs::file_size(dir + "/frames.bin") + fs::file_size(dir + "/events.jsonl"),
             (1u << 20) + 4096);
-  const CliResult bad = cmglab({"run", "--rig", "ecp750", "--duration", "1", "--log",
-                                "--record-max", "lots"});
+  const CliResult bad =
+      cmglab({"run", "--rig", "ecp750", "--duration", "1", "--log", "--record-max", "lots"});
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("--record-max 'lots'"), std::string::npos) << bad.err;
   fs::remove_all(runs);

@@ -60,8 +60,8 @@ TEST(runs_Damaged, OneCorruptedMetaJsonLeavesTheOtherRunsListedShownAndExported)
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["dir"], good);
   const std::string csv = runs + "/good.csv";
-  r = cmglab({"runs", "export", fs::path(good).filename().string(), "--format", "csv", "--out",
-              csv, "--runs-dir", runs});
+  r = cmglab({"runs", "export", fs::path(good).filename().string(), "--format", "csv", "--out", csv,
+              "--runs-dir", runs});
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(csvRows(csv), 200u);
   // The damaged run itself: exit 2, one line naming the file and the field.

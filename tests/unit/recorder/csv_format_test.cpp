@@ -52,20 +52,52 @@ double fromBits(std::uint64_t bits) {
 
 std::vector<double> specialValues() {
   using L = std::numeric_limits<double>;
-  return {0.0, -0.0, L::denorm_min(), -L::denorm_min(), L::min(), -L::min(), L::max(), -L::max(),
-          L::infinity(), -L::infinity(), L::quiet_NaN(), -L::quiet_NaN(), L::epsilon(), 1e-310,
-          4.9e-324, 2.2250738585072009e-308, 0.1, 0.5, 1.0, -1.0, 1e-5, 1e-4, 9.9999999995e-5,
-          1e10, 9999999999.5, 99999999995.0, 1e16, 1e17, 123456789012345678.0, 0.30000000000000004,
-          3.14159265358979, -2.718281828459045, 1e300, 1e-300, 6.02214076e23, 1.6e-19,
-          fromBits(0x7FF0000000000001ull), fromBits(0xFFF8000000000001ull)};
+  return {0.0,
+          -0.0,
+          L::denorm_min(),
+          -L::denorm_min(),
+          L::min(),
+          -L::min(),
+          L::max(),
+          -L::max(),
+          L::infinity(),
+          -L::infinity(),
+          L::quiet_NaN(),
+          -L::quiet_NaN(),
+          L::epsilon(),
+          1e-310,
+          4.9e-324,
+          2.2250738585072009e-308,
+          0.1,
+          0.5,
+          1.0,
+          -1.0,
+          1e-5,
+          1e-4,
+          9.9999999995e-5,
+          1e10,
+          9999999999.5,
+          99999999995.0,
+          1e16,
+          1e17,
+          123456789012345678.0,
+          0.30000000000000004,
+          3.14159265358979,
+          -2.718281828459045,
+          1e300,
+          1e-300,
+          6.02214076e23,
+          1.6e-19,
+          fromBits(0x7FF0000000000001ull),
+          fromBits(0xFFF8000000000001ull)};
 }
 
 TEST(recorder_CsvFormat, SpecialValuesAreFormattedExactlyAsPrintfDid) {
   for (double t : specialValues()) {
     for (double v : specialValues()) {
       const double frame[3] = {0.0, t, v};
-      ASSERT_EQ(toCharsRow(frame, 3), printfRow(frame, 3)) << "t bits " << std::hexfloat << t
-                                                           << " value " << v;
+      ASSERT_EQ(toCharsRow(frame, 3), printfRow(frame, 3))
+          << "t bits " << std::hexfloat << t << " value " << v;
     }
   }
 }
@@ -80,9 +112,15 @@ TEST(recorder_CsvFormat, AMillionRandomDoublesAreFormattedExactlyAsPrintfDid) {
   for (int row = 0; row < 100000; ++row) {
     for (std::size_t i = 0; i < kWidth; ++i) {
       switch ((row + i) % 3) {
-        case 0: frame[i] = fromBits(rng()); break;  // every exponent, subnormals, NaN payloads
-        case 1: frame[i] = everyday(rng); break;
-        default: frame[i] = everyday(rng) * std::pow(10.0, exponent(rng)); break;
+        case 0:
+          frame[i] = fromBits(rng());
+          break;  // every exponent, subnormals, NaN payloads
+        case 1:
+          frame[i] = everyday(rng);
+          break;
+        default:
+          frame[i] = everyday(rng) * std::pow(10.0, exponent(rng));
+          break;
       }
     }
     const std::string a = toCharsRow(frame, kWidth), b = printfRow(frame, kWidth);
@@ -101,19 +139,20 @@ TEST(recorder_CsvFormat, AnExportedRunIsByteIdenticalToTheFormerFprintfExport) {
   nlohmann::json signals = nlohmann::json::array();
   for (std::size_t i = 0; i < kSignals; ++i)
     signals.push_back({{"name", "s" + std::to_string(i)}, {"unit", ""}});
-  std::ofstream(dir + "/meta.json") << nlohmann::json{{"id", "20260101T000000Z-synthetic"},
-                                                      {"status", "completed"},
-                                                      {"start", "2026-01-01T00:00:00Z"},
-                                                      {"period_s", 1e-3},
-                                                      {"signals", signals}}
-                                           .dump();
+  std::ofstream(dir + "/meta.json") << nlohmann::json{
+      {"id", "20260101T000000Z-synthetic"},
+      {"status", "completed"},
+      {"start", "2026-01-01T00:00:00Z"},
+      {"period_s", 1e-3},
+      {"signals", signals}}.dump();
   std::ofstream(dir + "/events.jsonl");
   std::mt19937_64 rng(7);
   std::vector<double> records(kFrames * kWidth);
   for (std::size_t i = 0; i < records.size(); ++i)
     records[i] = i % 4 == 0 ? fromBits(rng()) : std::ldexp(static_cast<double>(rng() >> 11), -40);
   const auto specials = specialValues();
-  for (std::size_t i = 0; i < specials.size() && i < kFrames; ++i) records[i * kWidth + 1 + i % 10] = specials[i];
+  for (std::size_t i = 0; i < specials.size() && i < kFrames; ++i)
+    records[i * kWidth + 1 + i % 10] = specials[i];
   FramesHeader h{};
   std::memcpy(h.magic, kFramesMagic, sizeof h.magic);
   h.version = 1;

@@ -25,7 +25,8 @@
 namespace cmg::testing {
 
 inline std::string makeTempDir(const char* stem = "cmglab-rec") {
-  std::string templ = (std::filesystem::temp_directory_path() / (std::string(stem) + "-XXXXXX")).string();
+  std::string templ =
+      (std::filesystem::temp_directory_path() / (std::string(stem) + "-XXXXXX")).string();
   char* p = ::mkdtemp(templ.data());
   EXPECT_NE(p, nullptr);
   return templ;
@@ -42,8 +43,7 @@ struct RecordedWideRun {
 /// Records `seconds` of a WideRig with `channels` signals into runsDir (1 kHz, as fast as
 /// possible), finishing with status "completed".
 inline RecordedWideRun recordWideRunInto(const std::string& runsDir, std::size_t channels,
-                                         double seconds,
-                                         const core::RecorderLimits& limits = {}) {
+                                         double seconds, const core::RecorderLimits& limits = {}) {
   RecordedWideRun out;
   auto rig = std::make_unique<WideRig>(channels);
   auto device = rig->makeSimDevice();

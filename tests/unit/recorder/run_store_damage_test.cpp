@@ -28,7 +28,9 @@ nlohmann::json readJson(const std::string& path) {
   return j;
 }
 
-void writeJson(const std::string& path, const nlohmann::json& j) { std::ofstream(path) << j.dump(2); }
+void writeJson(const std::string& path, const nlohmann::json& j) {
+  std::ofstream(path) << j.dump(2);
+}
 
 const DamagedRun* findDamaged(const RunScan& scan, const std::string& dir) {
   for (const auto& d : scan.damaged)
@@ -114,7 +116,10 @@ TEST(recorder_Latest, FourteenRunsInOneSecondMakeTheFourteenthLatest) {
       fs::remove_all(runs);
       continue;
     }
-    EXPECT_EQ(fs::path(dirs.back()).filename().string().substr(fs::path(dirs[0]).filename().string().size()),
+    EXPECT_EQ(fs::path(dirs.back())
+                  .filename()
+                  .string()
+                  .substr(fs::path(dirs[0]).filename().string().size()),
               "-14");
     EXPECT_EQ(resolveRun(runs, "latest"), dirs.back());
     const auto listed = listRuns(runs);
