@@ -64,8 +64,9 @@ void addRunCommand(CLI::App& root, CommandContext& context) {
     options->maxMissedDeadlines = static_cast<std::uint64_t>(*maxMissed);
     // An empty --runs-dir would silently mean the default directory (or, before, nothing).
     if (cmd->count("--runs-dir") > 0 && options->runsDir.empty())
-      throw core::InputError("--runs-dir '': empty path (give a directory, or leave the option "
-                             "out for the default)");
+      throw core::InputError(
+          "--runs-dir '': empty path (give a directory, or leave the option "
+          "out for the default)");
     const core::RunOutcome outcome = core::runHeadless(*options);
     const std::string text = outcome.summary.dump(2);
     if (*summaryPath == "-") {

@@ -13,10 +13,10 @@
 #include "core/common/resource_paths.h"
 #include "core/params/parameter_registry.h"
 #include "core/rig/physical_ranges.h"
-#include "core/rigs/rig_catalog.h"
 #include "core/rigs/picosat/picosat_params.h"
 #include "core/rigs/picosat/pyramid_geometry.h"
 #include "core/rigs/picosat/steering_law.h"
+#include "core/rigs/rig_catalog.h"
 
 namespace cmg::app {
 namespace {

@@ -24,13 +24,15 @@ double rangeOf(const Rig& rig, const ParameterRegistry& params, const ChannelSpe
     // The widest the limit can be set, not its current value: a user narrowing a software limit
     // for a test does not make larger values unphysical.
     const double widest = params.spec(*p).max;
-    if (std::isfinite(widest)) r = std::isfinite(r) ? std::max(r, kLimitMargin * widest)
-                                                    : kLimitMargin * widest;
+    if (std::isfinite(widest))
+      r = std::isfinite(r) ? std::max(r, kLimitMargin * widest) : kLimitMargin * widest;
   }
   return r;
 }
 
-std::string unitSuffix(const std::string& unit) { return unit.empty() ? "" : " " + unit; }
+std::string unitSuffix(const std::string& unit) {
+  return unit.empty() ? "" : " " + unit;
+}
 
 }  // namespace
 
@@ -64,8 +66,8 @@ void checkInitialValue(const Rig& rig, const ParameterRegistry& params, std::str
     const double r = rangeOf(rig, params, c);
     if (!(std::fabs(value) <= r)) {
       throw InputError("initial value " + c.name + " = " + formatNumber(value) +
-                       unitSuffix(c.unit) + " is outside the physical range of " + c.name +
-                       " (|" + c.name + "| <= " + formatNumber(r) + unitSuffix(c.unit) + ")");
+                       unitSuffix(c.unit) + " is outside the physical range of " + c.name + " (|" +
+                       c.name + "| <= " + formatNumber(r) + unitSuffix(c.unit) + ")");
     }
     return;
   }

@@ -235,8 +235,8 @@ void ControlSession::checkSensorRanges() noexcept {
     if (!(std::fabs(x) > sensorRange_[i])) continue;
     if (!safety_.latched()) {
       latch(FaultCode::SensorOutOfRange, static_cast<std::int64_t>(i), x, sensorRange_[i]);
-    } else if (safety_.escalate(FaultCode::SensorOutOfRange, static_cast<std::int64_t>(i),
-                                       tick_, time(), x, sensorRange_[i])) {
+    } else if (safety_.escalate(FaultCode::SensorOutOfRange, static_cast<std::int64_t>(i), tick_,
+                                time(), x, sensorRange_[i])) {
       SessionEvent e;
       e.code = SessionEventCode::FaultLatched;
       e.tick = tick_;

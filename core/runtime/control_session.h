@@ -18,9 +18,9 @@
 // or a non-finite actuator command latches a fault and switches to the rig's controlled stop in
 // the same tick; nothing resumes until resetFault() is called explicitly (and only once the safe
 // state is reached). While the device reads Lost the commands are the rig's linkLostCommands()
-// (motors off: a stop computed from stale readings is not trusted), and once it has read Lost for the device's
-// failsafeTimeout_s the safe state is taken as reached, unobserved (SafeStateReached a = 1).
-// A sensor reading beyond its physical range (core/rig/physical_ranges.h) latches
+// (motors off: a stop computed from stale readings is not trusted), and once it has read Lost for
+// the device's failsafeTimeout_s the safe state is taken as reached, unobserved (SafeStateReached a
+// = 1). A sensor reading beyond its physical range (core/rig/physical_ranges.h) latches
 // SensorOutOfRange (or escalates a stop in progress) and the commands go to motors off at once;
 // so does escalateStop() (the control loop's stop bound, a second STOP). With motors off and the
 // link up the safe state is reached in that tick (SafeStateReached a = 2).

@@ -30,7 +30,9 @@ namespace {
 // handler only counts (async-signal-safe; both signals are blocked while it runs, so the
 // increment is never interleaved).
 volatile std::sig_atomic_t gStopSignals = 0;
-extern "C" void onStopSignal(int) { gStopSignals = gStopSignals + 1; }
+extern "C" void onStopSignal(int) {
+  gStopSignals = gStopSignals + 1;
+}
 
 struct StopSignalScope {
   struct sigaction oldInt {}, oldTerm {};
@@ -108,7 +110,17 @@ RunOutcome runHeadless(const RunOptions& options) {
   ControlSession session(std::move(rig), std::move(device), params, options.rateHz);
   session.configure();
   if (sequence) {
-    for (const auto& iv : sequence->initial) session.setInitial(iv.name, iv.value.get<double>());
+    for (const auto& iv : sequence->initial) {
+      try {
+        session.setInitial(iv.name, iv.value.get<double>());
+      } catch (const InputError& e) {
+        // Name the file and the place: "seq.json:4:12: initial value w1 = 1e+30 rad/s is ...".
+        std::string where = sequence->file;
+        if (iv.where.line > 0)
+          where += ":" + std::to_string(iv.where.line) + ":" + std::to_string(iv.where.column);
+        throw InputError(where + ": " + e.what());
+      }
+    }
   }
   for (const auto& assignment : options.initial) {
     const auto [name, value] = splitAssignment(assignment, "--initial");

@@ -118,8 +118,8 @@ bool SafetySupervisor::latch(FaultCode code, std::int64_t limit, std::uint64_t t
   return true;
 }
 
-bool SafetySupervisor::escalate(FaultCode code, std::int64_t detail, std::uint64_t tick,
-                                double t, double value, double bound) noexcept {
+bool SafetySupervisor::escalate(FaultCode code, std::int64_t detail, std::uint64_t tick, double t,
+                                double value, double bound) noexcept {
   if (state_ != SafetyState::Stopping) return false;
   fault_ = code;
   ++tripTotal_;

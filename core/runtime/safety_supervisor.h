@@ -6,7 +6,9 @@
 // trip, a sequence step limit or a non-finite command LATCH a fault: the session switches to
 // Rig::updateSafeStop in that very tick (so the command written in the tripping tick is already
 // the safe-stop one) and nothing leaves that path on its own. Only reset(), allowed once the
-// safe state has been reached, clears the latch.
+// safe state has been reached, clears the latch. A latched stop can only be escalated
+// (escalate(): stop_timeout, stop_escalated, sensor_out_of_range while stopping — the session's
+// motors off), recorded as a further trip that becomes fault().
 //
 // Watchdog: the control loop asks watchdogVerdict() each tick with the number of consecutive
 // missed deadlines and the gap since the previous tick started; more than maxMissed deadlines in

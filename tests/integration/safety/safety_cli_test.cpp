@@ -31,7 +31,8 @@ struct Result {
 
 Result run(const std::string& args) {
   // Bounded: the failures this file is about include runs that never end.
-  const std::string cmd = "timeout -s KILL 120 " + std::string(CMGLAB_BINARY) + " " + args + " 2>&1";
+  const std::string cmd =
+      "timeout -s KILL 120 " + std::string(CMGLAB_BINARY) + " " + args + " 2>&1";
   Result r;
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) return r;
@@ -78,8 +79,8 @@ TEST(safety_Cli, AStopThatCannotFinishEndsAtTheRigsStopBoundWithStopTimeout) {
   // at once; braking at safestop.decel (5 rad/s^2) would take a minute. The rig's bound
   // (safety.stop_timeout_s, 30 s for the ECP) ends it with motors off.
   const std::string dir = tempDir();
-  const Result r = run("run --rig ecp750 --initial w1=300 --duration 0.1 --summary " + dir +
-                       "/s.json");
+  const Result r =
+      run("run --rig ecp750 --initial w1=300 --duration 0.1 --summary " + dir + "/s.json");
   EXPECT_EQ(r.status, 1) << r.output;
   const nlohmann::json s = readJson(dir + "/s.json");
   const double bound = s["parameters"]["safety.stop_timeout_s"].get<double>();
@@ -183,6 +184,15 @@ std::string sequenceWithSetpoint(const std::string& dir) {
   return path;
 }
 
+std::string sequenceWithInitial(const std::string& dir) {
+  const std::string path = dir + "/huge-initial.json";
+  std::ofstream(path)
+      << "{\"name\": \"huge\", \"rig\": \"ecp750\",\n"
+         "  \"initial\": {\"w1\": 1e30},\n"
+         "  \"steps\": [{\"name\": \"hold\", \"mode\": \"hold\", \"duration\": 0.1}]}\n";
+  return path;
+}
+
 class safety_CliBadInput : public ::testing::TestWithParam<BadInput> {};
 
 TEST_P(safety_CliBadInput, ExitsTwoNamingTheOptionAndTheValue) {
@@ -202,6 +212,12 @@ INSTANTIATE_TEST_SUITE_P(
                  "huge-setpoint.json:3:"},
         BadInput{"SetPoint1e308Named", "run --rig ecp750 --sequence " + sequenceWithSetpoint(kDir),
                  "step 'hold': set-point q1 = 1e+308 is outside its physical range"},
+        BadInput{"SequenceInitialRotorSpeed1e30",
+                 "run --rig ecp750 --sequence " + sequenceWithInitial(kDir),
+                 "huge-initial.json:2:"},
+        BadInput{"SequenceInitialRotorSpeed1e30Named",
+                 "run --rig ecp750 --sequence " + sequenceWithInitial(kDir),
+                 "initial value w1 = 1e+30 rad/s is outside the physical range of w1"},
         BadInput{"SteerGimbals1e308",
                  "steer --rig picosat --law pinv --gimbals 1e308,0,0,0 --torque 0,0,0.1",
                  "--gimbals '1e308,0,0,0': D1 = 1e+308 deg is outside"},
@@ -218,8 +234,7 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(safety_Cli, ValuesWithinThePhysicalRangesStillRun) {
   EXPECT_EQ(run("run --rig ecp750 --duration 0.05 --initial q1=1000 --initial w4=0.5").status, 0);
-  EXPECT_EQ(run("steer --rig picosat --law pinv --gimbals 10,20,30,40 --torque 0,0,0.1").status,
-            0);
+  EXPECT_EQ(run("steer --rig picosat --law pinv --gimbals 10,20,30,40 --torque 0,0,0.1").status, 0);
   EXPECT_EQ(run("run --rig ecp750 --duration 0.05 --rt-priority 99 --max-missed 0").status, 0);
 }
 

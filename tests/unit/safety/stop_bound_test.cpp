@@ -134,7 +134,8 @@ struct Loop {
   }
   const Event* find(EventCode code, FaultCode fault = FaultCode::None) const {
     for (const Event& e : events)
-      if (e.code == code && (fault == FaultCode::None || e.index == static_cast<std::uint32_t>(fault)))
+      if (e.code == code &&
+          (fault == FaultCode::None || e.index == static_cast<std::uint32_t>(fault)))
         return &e;
     return nullptr;
   }
