@@ -182,8 +182,8 @@ TEST(safety_ControlLoop, TheStopBoundRunsOnTheWallClockInARealTimeLoopAndFollows
   EXPECT_EQ(f.loop->state(), LoopState::Faulted);
   EXPECT_EQ(f.session->fault(), FaultCode::StopTimeout);
   EXPECT_NEAR(f.session->safety().trip(1).value, 0.2, 0.0015);
-  // Motors off holds while latched; Reset re-arms (the rig is slow enough by now? No: 50 m/s
-  // minus 0.2 s of braking still trips the limit at once, which starts a new, timed stop).
+  // Reset re-arms; the mass still moves at about 50 m/s (motors were off), so the
+  // limit trips again at once and the new stop is timed afresh.
   f.loop->post(CommandType::Reset);
   f.iterate(1);
   EXPECT_EQ(f.loop->state(), LoopState::Idle);
