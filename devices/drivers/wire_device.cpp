@@ -87,7 +87,7 @@ void WireDevice::activate() {
   if (outcome == HandshakeOutcome::InputRefused) throw core::InputError(text);
   if (outcome == HandshakeOutcome::Pending)
     throw core::ConfigError("device " + url_.text + ": no link within " +
-                            std::to_string(url_.connectTimeout_s) + " s (last: " + why + ")");
+                            std::to_string(url_.connectTimeout_s).substr(0, 5) + " s (last: " + why + ")");
   throw core::ConfigError(text);
 }
 

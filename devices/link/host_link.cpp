@@ -177,6 +177,8 @@ void HostLink::flushReports(std::int64_t nowNs, bool all) {
                       " (latest: " + r.lastText + ")");
     r.suppressed = 0;
     r.windowStartNs = nowNs;
+    std::lock_guard<std::mutex> lock(mutex_);
+    lastError_ = r.lastText;  // "last error" names the error, not the count
   }
 }
 

@@ -10,6 +10,7 @@
 // Thread: any; a pure function of its arguments (times come from an injected LinkClock).
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include "core/rig/device.h"
@@ -27,8 +28,8 @@ struct WatchdogTimes {
     WatchdogTimes w;
     const double stale = stale_s > 0.0 ? stale_s : 2.5 * framePeriod_s;
     const double lost = lost_s > 0.0 ? lost_s : std::max(20.0 * framePeriod_s, kMinLost_s);
-    w.staleNs = static_cast<std::int64_t>(stale * 1e9);
-    w.lostNs = static_cast<std::int64_t>(std::max(lost, stale) * 1e9);
+    w.staleNs = std::llround(stale * 1e9);  // rounded: 20 x 0.1 s is 2 s, not 1.999999999 s
+    w.lostNs = std::llround(std::max(lost, stale) * 1e9);
     return w;
   }
 };

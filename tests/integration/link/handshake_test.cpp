@@ -12,7 +12,8 @@ using devices::MessageType;
 TEST(LinkHandshake, TheLinkWatchdogScalesWithTheNegotiatedFramePeriod) {
   // The host controls at 1 kHz but the firmware streams at 10 Hz: frames 100 ms apart are normal
   // there, not a lost link (the 1 kHz defaults would call every one of them stale, then lost).
-  Emulator emu("ecp750", {"--period", "100"}, "slow-device");
+  // (100 plant sub-steps per frame: the twin's friction needs 1 ms steps.)
+  Emulator emu("ecp750", {"--period", "100", "--set", "plant.substeps=100"}, "slow-device");
   ASSERT_FALSE(emu.url.empty()) << emu.stdoutText;
   const auto r = runCmglab("ecp750", emu.url, "slow-device", {"--duration", "3"});
   emu.finish();

@@ -18,6 +18,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
@@ -135,9 +136,16 @@ struct Emulator {
   std::string stdoutText;
   std::string log;
 
+  /// The emulator's firmware watchdog is widened to 1 s unless `extra` sets --watchdog: on a
+  /// loaded 2-core CI machine a process can be descheduled for more than the protocol's 100 ms,
+  /// and a trip is now (rightly) a fault. Tests of the watchdog itself set it.
   Emulator(const std::string& rig, std::vector<std::string> extra, const std::string& name) {
     log = (fs::temp_directory_path() / ("cmglab-link-" + name + "-rig.log")).string();
     std::vector<std::string> args = {env("CMGLAB_RIG_BIN"), "--rig", rig};
+    if (std::find(extra.begin(), extra.end(), "--watchdog") == extra.end()) {
+      args.push_back("--watchdog");
+      args.push_back("1000");
+    }
     args.insert(args.end(), extra.begin(), extra.end());
     child = spawn(args, log, true);
     stdoutText = readUntil(child.out, "\n", 10.0);

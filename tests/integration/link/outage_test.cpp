@@ -17,7 +17,7 @@ ProxyFilter silence(Dir dir, double from, double to) {
 TEST(LinkOutage, AHostToDeviceOutageTripsTheFirmwareWatchdogAndTheRunCannotComplete) {
   // The host keeps hearing the rig, but its commands stop arriving for 0.9 s: the firmware zeroes
   // the motors after 100 ms and says so in its status byte. Today that run reported completed.
-  Emulator emu("ecp750", {}, "h2d");
+  Emulator emu("ecp750", {"--watchdog", "100"}, "h2d");
   ASSERT_FALSE(emu.url.empty()) << emu.stdoutText;
   FrameProxy proxy(emu.url, silence(Dir::ToDevice, 1.0, 1.9));
   const auto r = runCmglab("ecp750", proxy.url(), "h2d", {"--duration", "3"});
@@ -28,8 +28,9 @@ TEST(LinkOutage, AHostToDeviceOutageTripsTheFirmwareWatchdogAndTheRunCannotCompl
   const auto faults = eventsOf(r.summary, "fault");
   ASSERT_FALSE(faults.empty()) << r.summary["events"].dump(1);
   EXPECT_EQ(faults[0].value("fault", ""), "firmware_watchdog");
-  // The trip is seen within a few frames of the firmware's 100 ms timeout, not at the end.
-  EXPECT_GT(faults[0].value("t", 0.0), 1.0) << faults[0].dump();
+  // The trip is seen soon after the firmware's 100 ms timeout, not at the end. (Run time starts
+  // after the handshake, up to a few hundred ms after the proxy's clock on a loaded machine.)
+  EXPECT_GT(faults[0].value("t", 0.0), 0.5) << faults[0].dump();
   EXPECT_LT(faults[0].value("t", 0.0), 1.6) << faults[0].dump();
   ASSERT_FALSE(r.summary["trips"].empty());
   EXPECT_EQ(r.summary["trips"][0].value("fault", ""), "firmware_watchdog");
@@ -41,7 +42,7 @@ TEST(LinkOutage, ADeviceToHostOutageStillTripsTheFirmwareWatchdog) {
   // The host hears nothing for 0.6 s but its frames still arrive. It must not keep the firmware
   // watchdog fed while blind: one link-lost command, then none (docs/protocol.md). failsafe_ms
   // 400 keeps the run going long enough to see the firmware (100 ms) trip.
-  Emulator emu("ecp750", {}, "d2h");
+  Emulator emu("ecp750", {"--watchdog", "100"}, "d2h");
   ASSERT_FALSE(emu.url.empty()) << emu.stdoutText;
   FrameProxy proxy(emu.url, silence(Dir::ToHost, 1.0, 1.6));
   const auto r = runCmglab("ecp750", proxy.url() + "?failsafe_ms=400", "d2h", {"--duration", "3"});
@@ -56,7 +57,7 @@ TEST(LinkOutage, ADeviceToHostOutageStillTripsTheFirmwareWatchdog) {
 TEST(LinkOutage, SafeStateAfterALinkLossIsDeclaredOnlyByTheDeviceFailsafeNeverFromStaleReadings) {
   // The rig is at rest when the host goes blind: the last (stale) readings say "stopped", which
   // must not be taken for an observed safe state at the tick the link goes Lost.
-  Emulator emu("ecp750", {}, "stale-safe");
+  Emulator emu("ecp750", {"--watchdog", "100"}, "stale-safe");
   ASSERT_FALSE(emu.url.empty()) << emu.stdoutText;
   FrameProxy proxy(emu.url, silence(Dir::ToHost, 1.0, 2.5));
   const auto r =

@@ -80,6 +80,8 @@ struct HelloTimeoutCase {
   const char* expected;  // in the error line
 };
 
+void PrintTo(const HelloTimeoutCase& c, std::ostream* os) { *os << c.name; }
+
 class LinkHelloTimeout : public ::testing::TestWithParam<HelloTimeoutCase> {};
 
 TEST_P(LinkHelloTimeout, TheMessageNamesWhatTheDecoderSaw) {
