@@ -197,17 +197,23 @@ TEST(runtime_ControlLoop, LimitTripEndsTheHeadlessRunAborted) {
 
 TEST(runtime_ControlLoop, LinkLossTripsTheSamePath) {
   LoopFixture f;
+  f.device->failsafe_s_ = 0.05;
   f.iterate(3);
   f.device->lost_ = true;
   f.iterate(1);
   const Event* e = f.find(EventCode::FaultLatched);
   ASSERT_NE(e, nullptr);
   EXPECT_EQ(static_cast<FaultCode>(e->index), FaultCode::LinkLost);
-  // At rest already, so the test rig's safe stop is reached at once: latched in Faulted.
-  EXPECT_TRUE(f.loop->state() == LoopState::Stopping || f.loop->state() == LoopState::Faulted);
+  // At rest, but the last reading is stale: "stopped" is not believed from it (issue 13 item 3).
+  EXPECT_EQ(f.loop->state(), LoopState::Stopping);
+  EXPECT_EQ(f.find(EventCode::SafeStateReached), nullptr);
+  // The device's failsafe (50 ms) then stands in for the observation: latched in Faulted.
   f.iterate(100);
   EXPECT_EQ(f.loop->state(), LoopState::Faulted);
   EXPECT_EQ(f.session->fault(), FaultCode::LinkLost);
+  const Event* safe = f.find(EventCode::SafeStateReached);
+  ASSERT_NE(safe, nullptr);
+  EXPECT_EQ(safe->index, 1u);  // by the device failsafe
 }
 
 TEST(runtime_ControlLoop, LinkLostWhileMovingWaitsForTheLinkWithoutADeviceFailsafe) {
