@@ -87,6 +87,9 @@ std::string slurp(const std::string& path) {
   return ss.str();
 }
 
+// Tests that do not test the firmware watchdog widen it to 1 s (--watchdog 1000): a firmware
+// trip is a fault (issue 13), and CTest runs these beside CPU-heavy tests on 2 cores, where the
+// host can be descheduled for more than the protocol's 100 ms.
 struct Emulator {
   Child child;
   std::string url;
@@ -162,7 +165,7 @@ bool allChecksPass(const Json& s) {
 }
 
 TEST(DevicesCliRun, Ecp750SingleLoopOverTcpPassesTheSimulationChecks) {
-  Emulator emu("ecp750", {}, "tcp");
+  Emulator emu("ecp750", {"--watchdog", "1000"}, "tcp");
   ASSERT_EQ(emu.url.rfind("tcp://127.0.0.1:", 0), 0u) << emu.stdoutText;
   // watchdog 250 ms: the shared CI machine can stall a process for longer than the 100 ms default.
   const auto r = runCmglab("ecp750", emu.url + "?watchdog_ms=250",
@@ -176,7 +179,7 @@ TEST(DevicesCliRun, Ecp750SingleLoopOverTcpPassesTheSimulationChecks) {
 }
 
 TEST(DevicesCliRun, Ecp750SingleLoopOverAPty) {
-  Emulator emu("ecp750", {"--pty"}, "pty");
+  Emulator emu("ecp750", {"--pty", "--watchdog", "1000"}, "pty");
   ASSERT_EQ(emu.url.rfind("serial:///dev/", 0), 0u) << emu.stdoutText;
   const auto r = runCmglab("ecp750", emu.url + "?baud=115200&watchdog_ms=250", sequenceFile("ecp750", "single-loop.json"), "pty");
   EXPECT_EQ(r.exitCode, 0) << r.output;
@@ -185,7 +188,8 @@ TEST(DevicesCliRun, Ecp750SingleLoopOverAPty) {
 }
 
 TEST(DevicesCliRun, DropAndCorruptionAreRejectedAndTheRunEndsCleanly) {
-  Emulator emu("ecp750", {"--drop", "0.05", "--corrupt", "0.01", "--seed", "11"}, "faults");
+  Emulator emu("ecp750", {"--drop", "0.05", "--corrupt", "0.01", "--seed", "11", "--watchdog", "1000"},
+               "faults");
   ASSERT_FALSE(emu.url.empty()) << emu.stdoutText;
   const auto r = runCmglab("ecp750", emu.url, sequenceFile("ecp750", "single-loop.json"), "faults");
   EXPECT_TRUE(r.exitCode == 0 || r.exitCode == 1) << r.output;
@@ -243,7 +247,7 @@ TEST_P(DevicesCliRunOtherRigs, MainSequenceOverTcpPassesItsChecks) {
   const std::string rig = GetParam().first;
   const std::string file = sequenceFile(rig, GetParam().second);
   ASSERT_TRUE(fs::exists(file)) << file;
-  Emulator emu(rig, {}, rig);
+  Emulator emu(rig, {"--watchdog", "1000"}, rig);
   ASSERT_FALSE(emu.url.empty()) << emu.stdoutText << slurp(emu.log);
   const auto r = runCmglab(rig, emu.url + "?watchdog_ms=250", file, rig);
   EXPECT_EQ(r.exitCode, 0) << file << "\n" << r.output;
