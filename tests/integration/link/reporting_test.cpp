@@ -22,7 +22,10 @@ TEST(LinkReporting, ConnectLostAndReconnectAreSummaryEventsAndTheLinkSectionCoun
   EXPECT_NE(connected[0].value("message", "").find("connected"), std::string::npos);
   const auto lost = eventsOf(r.summary, "link_lost");
   ASSERT_FALSE(lost.empty()) << r.summary["events"].dump(1);
-  EXPECT_NEAR(lost[0].value("t", 0.0), 1.5, 0.3) << lost[0].dump();
+  // 1.5 s after the connection; run time starts after the handshake, up to ~0.5 s later on a
+  // loaded machine.
+  EXPECT_GT(lost[0].value("t", 0.0), 0.8) << lost[0].dump();
+  EXPECT_LT(lost[0].value("t", 0.0), 1.8) << lost[0].dump();
   const auto again = eventsOf(r.summary, "link_reconnected");
   ASSERT_FALSE(again.empty()) << r.summary["events"].dump(1);
   EXPECT_GT(again[0].value("t", 0.0), lost[0].value("t", 0.0));
