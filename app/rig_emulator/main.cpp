@@ -1,9 +1,10 @@
 // cmglab-rig: a rig's simulated plant behind the real wire protocol, in real time, for testing the
 // host drivers without hardware (docs/protocol.md, "Emulator" and "One controlling host").
 //
-//   cmglab-rig --rig ecp750 --listen tcp://127.0.0.1:0      prints "listening on tcp://127.0.0.1:PORT"
-//   cmglab-rig --rig ecp750 --pty                           prints "listening on serial:///dev/pts/N"
-//   fault injection: --drop P --corrupt P --delay MS --jitter MS --outage-every S --outage-for S
+//   cmglab-rig --rig ecp750 --listen tcp://127.0.0.1:0      prints "listening on
+//   tcp://127.0.0.1:PORT" cmglab-rig --rig ecp750 --pty                           prints "listening
+//   on serial:///dev/pts/N" fault injection: --drop P --corrupt P --delay MS --jitter MS
+//   --outage-every S --outage-for S
 //                    --disconnect-after S --seed N
 //
 // stdout: the "listening on URL" line first (flushed), and on exit one JSON line of counters
@@ -11,8 +12,8 @@
 // or 2 for every usage error (a bad or missing option, a value out of range, a port in use) with
 // one line naming the option and value. Nothing a host does over the link ends the process.
 
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -29,7 +30,9 @@
 
 namespace {
 
-void printError(const std::string& text) { std::fprintf(stderr, "cmglab-rig: %s\n", text.c_str()); }
+void printError(const std::string& text) {
+  std::fprintf(stderr, "cmglab-rig: %s\n", text.c_str());
+}
 
 std::string num(double v) {
   char b[32];
@@ -63,15 +66,16 @@ int main(int argc, char** argv) {
   app.add_option("--rig", rigName, "rig to emulate (ecp750, gyrobike, picosat)")->required();
   app.add_option("--listen", listen, "tcp://ADDR:PORT to listen on (PORT 0: ephemeral)");
   app.add_flag("--pty", pty, "serve a pseudo-terminal instead of TCP");
-  auto* periodOption =
-      app.add_option("--period", period_ms,
-                     "frame period in ms, 0.5 to 100 (default: the host's control period)");
+  auto* periodOption = app.add_option(
+      "--period", period_ms, "frame period in ms, 0.5 to 100 (default: the host's control period)");
   app.add_option("--watchdog", watchdog_ms, "firmware watchdog on commands, ms (1 to 60000)");
   app.add_option("--drop", server.faults.drop, "probability of dropping each outgoing frame");
-  app.add_option("--corrupt", server.faults.corrupt, "probability of corrupting each outgoing frame");
+  app.add_option("--corrupt", server.faults.corrupt,
+                 "probability of corrupting each outgoing frame");
   app.add_option("--delay", delay_ms, "delay of each outgoing frame, ms");
   app.add_option("--jitter", jitter_ms, "uniform +- jitter on the delay, ms");
-  app.add_option("--outage-every", server.faults.outageEvery_s, "start a link outage every S seconds");
+  app.add_option("--outage-every", server.faults.outageEvery_s,
+                 "start a link outage every S seconds");
   app.add_option("--outage-for", server.faults.outageFor_s, "length of each outage, s");
   app.add_option("--disconnect-after", server.faults.disconnectAfter_s,
                  "close each connection S seconds after it was made");
@@ -98,7 +102,8 @@ int main(int argc, char** argv) {
 
   try {
     // Every number is checked here, before anything runs, with the option's own name.
-    requireRange("--duration", server.duration_s, 0.0, 1e9, "a number of seconds >= 0 (0: until signalled)");
+    requireRange("--duration", server.duration_s, 0.0, 1e9,
+                 "a number of seconds >= 0 (0: until signalled)");
     if (periodOption->count() > 0)
       requireRange("--period", period_ms, devices::RigEmulator::kMinFramePeriod_s * 1e3,
                    devices::RigEmulator::kMaxFramePeriod_s * 1e3,
@@ -108,7 +113,8 @@ int main(int argc, char** argv) {
     requireRange("--corrupt", server.faults.corrupt, 0.0, 1.0, "a probability in [0, 1]");
     requireRange("--delay", delay_ms, 0.0, 10000.0, "in [0, 10000] ms");
     requireRange("--jitter", jitter_ms, 0.0, 10000.0, "in [0, 10000] ms");
-    requireRange("--outage-every", server.faults.outageEvery_s, 0.0, 1e6, "in [0, 1e6] s (0: none)");
+    requireRange("--outage-every", server.faults.outageEvery_s, 0.0, 1e6,
+                 "in [0, 1e6] s (0: none)");
     requireRange("--outage-for", server.faults.outageFor_s, 0.0, 1e6, "in [0, 1e6] s");
     requireRange("--disconnect-after", server.faults.disconnectAfter_s, 0.0, 1e6,
                  "in [0, 1e6] s (0: never)");

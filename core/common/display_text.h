@@ -76,14 +76,13 @@ inline void appendHex(std::string& out, const char* prefix, std::uint32_t v, int
 
 /// `raw` made safe to show (see the file comment): escaped, valid UTF-8, at most `maxChars`
 /// characters (maxChars < 3 is treated as 3, room for the "..." of a cut text).
-inline std::string displayText(std::string_view raw,
-                               std::size_t maxChars = kDisplayTextMaxChars) {
+inline std::string displayText(std::string_view raw, std::size_t maxChars = kDisplayTextMaxChars) {
   namespace d = display_text_detail;
   if (maxChars < 3) maxChars = 3;
   std::string out;
   out.reserve(raw.size() < maxChars ? raw.size() + 8 : maxChars + 8);
-  std::size_t chars = 0;      // characters in `out`
-  std::size_t fitLen = 0;     // length of `out` while it still had room for "..."
+  std::size_t chars = 0;   // characters in `out`
+  std::size_t fitLen = 0;  // length of `out` while it still had room for "..."
   std::string piece;
   for (std::size_t i = 0; i < raw.size();) {
     char32_t cp = 0;

@@ -142,7 +142,8 @@ EmulatorServer::EmulatorServer(asio::io_context& io, RigEmulator& emulator,
       acceptRetry_(io),
       stepTimer_(io),
       delayTimer_(io) {
-  emulator_.setSink([this](const std::uint8_t* d, std::size_t n, MessageType) { onOutgoing(d, n); });
+  emulator_.setSink(
+      [this](const std::uint8_t* d, std::size_t n, MessageType) { onOutgoing(d, n); });
   emulator_.setSessionEnd([this](const std::string& why) { onSessionEnd(why); });
 }
 
@@ -214,8 +215,7 @@ std::string EmulatorServer::start() {
       throw core::ConfigError("cannot listen on " + options_.listen +
                               ": address in use (another program holds port " +
                               std::to_string(where.port) + ")");
-    if (ec)
-      throw core::ConfigError("cannot listen on " + options_.listen + ": " + ec.message());
+    if (ec) throw core::ConfigError("cannot listen on " + options_.listen + ": " + ec.message());
     url = "tcp://" + where.address.to_string() + ":" +
           std::to_string(acceptor_->local_endpoint().port());
     accept();
@@ -287,8 +287,7 @@ bool EmulatorServer::controllerClosedByPeer() const {
 
 void EmulatorServer::refuse(asio::ip::tcp::socket socket, const std::string& peer) {
   ++refusedBusy_;
-  if (log_)
-    log_("refusing " + peer + ": busy (" + controllerName_ + " controls the rig)");
+  if (log_) log_("refusing " + peer + ": busy (" + controllerName_ + " controls the rig)");
   if (refusals_.size() >= kMaxPendingRefusals) {
     error_code ignored;
     socket.close(ignored);
@@ -302,13 +301,14 @@ void EmulatorServer::refuse(asio::ip::tcp::socket socket, const std::string& pee
   r->timer.async_wait([this, r](const error_code& ec) {
     if (!ec) finishRefusal(r);
   });
-  asio::async_write(r->socket, asio::buffer(r->frame), [this, r](const error_code& ec, std::size_t) {
-    if (r->done) return;
-    if (ec) return finishRefusal(r);
-    error_code ignored;
-    r->socket.shutdown(asio::ip::tcp::socket::shutdown_send, ignored);
-    drainRefusal(r);
-  });
+  asio::async_write(r->socket, asio::buffer(r->frame),
+                    [this, r](const error_code& ec, std::size_t) {
+                      if (r->done) return;
+                      if (ec) return finishRefusal(r);
+                      error_code ignored;
+                      r->socket.shutdown(asio::ip::tcp::socket::shutdown_send, ignored);
+                      drainRefusal(r);
+                    });
 }
 
 void EmulatorServer::drainRefusal(const std::shared_ptr<Refusal>& r) {
@@ -453,8 +453,10 @@ void EmulatorServer::flushTx() {
       // pty without a reader fills up and fails with EAGAIN-like errors: drop and go on. A TCP
       // host that went away (EPIPE, ECONNRESET) is disconnected.
       txQueue_.clear();
-      if (!pty_) detach("write failed: " + ec.message());
-      else if (endingSession_) finishSessionEnd();
+      if (!pty_)
+        detach("write failed: " + ec.message());
+      else if (endingSession_)
+        finishSessionEnd();
       return;
     }
     txQueue_.pop_front();
@@ -463,8 +465,8 @@ void EmulatorServer::flushTx() {
 }
 
 void EmulatorServer::armStep() {
-  const double period =
-      emulator_.framePeriod_s() > 0 ? emulator_.framePeriod_s() : RigEmulator::kDefaultFramePeriod_s;
+  const double period = emulator_.framePeriod_s() > 0 ? emulator_.framePeriod_s()
+                                                      : RigEmulator::kDefaultFramePeriod_s;
   nextStep_ += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
   const auto now = Clock::now();
   // Far behind (machine stalled, process stopped): skip the missed steps instead of bursting.

@@ -43,7 +43,7 @@ namespace cmg::devices {
 struct EmulatorServerOptions {
   std::string listen = "tcp://127.0.0.1:0";  ///< or "pty"
   FaultOptions faults;
-  double duration_s = 0.0;  ///< stop by itself after this long (0: run until stop())
+  double duration_s = 0.0;          ///< stop by itself after this long (0: run until stop())
   std::function<void()> onStopped;  ///< called at the end of stop() (e.g. cancel a signal_set)
 };
 
@@ -114,10 +114,10 @@ class EmulatorServer {
   std::unique_ptr<boost::asio::ip::tcp::acceptor> acceptor_;
   boost::asio::steady_timer acceptRetry_;
   std::unique_ptr<ByteStream> stream_;
-  int controllerFd_ = -1;        // the controlling TCP socket (for the peer-closed check)
-  std::string controllerName_;   // "tcp peer 127.0.0.1:PORT"
-  double lastRx_s_ = 0.0;        // last bytes from the controlling host (or its connect time)
-  bool endingSession_ = false;   // the emulator ended the session: disconnect once flushed
+  int controllerFd_ = -1;       // the controlling TCP socket (for the peer-closed check)
+  std::string controllerName_;  // "tcp peer 127.0.0.1:PORT"
+  double lastRx_s_ = 0.0;       // last bytes from the controlling host (or its connect time)
+  bool endingSession_ = false;  // the emulator ended the session: disconnect once flushed
   std::string endWhy_;
   int ptySlaveFd_ = -1;
   bool pty_ = false;

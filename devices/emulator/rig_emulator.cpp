@@ -118,8 +118,8 @@ std::string RigEmulator::checkInitial(
   const auto& channels = rig_.deviceLayout().sensors;
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (std::fabs(back[i] - s[i]) > 1.5 * quantum_[i] + 1e-9 * std::fabs(s[i]))
-      return "initial " + name + " = " + num(value) + ": " + channels[i].name + " = " +
-             num(s[i]) + " does not fit its wire field";
+      return "initial " + name + " = " + num(value) + ": " + channels[i].name + " = " + num(s[i]) +
+             " does not fit its wire field";
   }
   return {};
 }
@@ -229,10 +229,10 @@ void RigEmulator::onFrame(const FrameView& f, double now_s) {
       } else {
         if (!sim_ && config_.framePeriod_s <= 0.0) {
           // The plant is not running yet: it will run at the period this host asks for.
-          const double period = hello.framePeriod_us > 0
-                                    ? std::clamp(hello.framePeriod_us * 1e-6, kMinFramePeriod_s,
-                                                 kMaxFramePeriod_s)
-                                    : kDefaultFramePeriod_s;
+          const double period =
+              hello.framePeriod_us > 0
+                  ? std::clamp(hello.framePeriod_us * 1e-6, kMinFramePeriod_s, kMaxFramePeriod_s)
+                  : kDefaultFramePeriod_s;
           int split = 1;
           makeTwin(period, split);  // throws (ends the session) if no split works
           period_s_ = period;

@@ -33,7 +33,9 @@ struct HostileCase {
   std::string expected;  // what must appear in cmglab's output
 };
 
-void PrintTo(const HostileCase& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const HostileCase& c, std::ostream* os) {
+  *os << c.name;
+}
 
 /// Listens on 127.0.0.1:ephemeral; serves one connection on its own thread.
 class FakeFirmware {
@@ -100,7 +102,8 @@ class FakeFirmware {
               return;
             }
             devices::HelloAckMsg ack;
-            ack.schemaHash = reply_ == Reply::WrongHashAck ? schema.hash() ^ 0x5a5a5a5au : schema.hash();
+            ack.schemaHash =
+                reply_ == Reply::WrongHashAck ? schema.hash() ^ 0x5a5a5a5au : schema.hash();
             ack.echoHostTime_us = hello.hostTime_us;
             ack.framePeriod_us = hello.framePeriod_us;
             ack.telemetryFields = static_cast<std::uint8_t>(schema.telemetry.size());
@@ -174,19 +177,19 @@ TEST_P(EmulatorDeviceText, IsPrintedEscapedAndBoundedByCmglab) {
 
 INSTANTIATE_TEST_SUITE_P(
     Hostile, EmulatorDeviceText,
-    ::testing::Values(
-        HostileCase{"FirmwareNameWithEscapesOnARefusedSchema", Reply::WrongHashAck, kHostile,
-                    "firmware '\\x1b]0;PWNED\\x07\\x1b[2J\\x1b[31mEVIL'"},
-        HostileCase{"RejectReasonWithEscapes", Reply::RejectReason, kHostile,
-                    "\\x1b]0;PWNED\\x07\\x1b[2J\\x1b[31mEVIL"},
-        HostileCase{"RejectReasonWithInvalidUtf8AndC1Controls", Reply::RejectReason,
-                    "bad\xff\xfe utf8 \xc2\x9b" "31m red",
-                    "bad\\xff\\xfe utf8 \\u009b31m red"},
-        HostileCase{"LongRejectReason", Reply::RejectReason, std::string(255, 'A'),
-                    std::string(61, 'A') + "..."},
-        HostileCase{"FirmwareNameWithEscapesOnAnAcceptedLink", Reply::GoodAckThenTelemetry,
-                    kHostile + std::string(200, 'A'),
-                    "firmware '\\x1b]0;PWNED\\x07\\x1b[2J\\x1b[31mEVIL"}),
+    ::testing::Values(HostileCase{"FirmwareNameWithEscapesOnARefusedSchema", Reply::WrongHashAck,
+                                  kHostile, "firmware '\\x1b]0;PWNED\\x07\\x1b[2J\\x1b[31mEVIL'"},
+                      HostileCase{"RejectReasonWithEscapes", Reply::RejectReason, kHostile,
+                                  "\\x1b]0;PWNED\\x07\\x1b[2J\\x1b[31mEVIL"},
+                      HostileCase{"RejectReasonWithInvalidUtf8AndC1Controls", Reply::RejectReason,
+                                  "bad\xff\xfe utf8 \xc2\x9b"
+                                  "31m red",
+                                  "bad\\xff\\xfe utf8 \\u009b31m red"},
+                      HostileCase{"LongRejectReason", Reply::RejectReason, std::string(255, 'A'),
+                                  std::string(61, 'A') + "..."},
+                      HostileCase{"FirmwareNameWithEscapesOnAnAcceptedLink",
+                                  Reply::GoodAckThenTelemetry, kHostile + std::string(200, 'A'),
+                                  "firmware '\\x1b]0;PWNED\\x07\\x1b[2J\\x1b[31mEVIL"}),
     [](const ::testing::TestParamInfo<HostileCase>& info) { return std::string(info.param.name); });
 
 }  // namespace

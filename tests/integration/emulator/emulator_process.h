@@ -43,7 +43,8 @@ inline std::string env(const char* name) {
 }
 
 inline std::string tempPath(const std::string& name) {
-  return (fs::temp_directory_path() / ("cmglab-emulator-" + std::to_string(::getpid()) + "-" + name))
+  return (fs::temp_directory_path() /
+          ("cmglab-emulator-" + std::to_string(::getpid()) + "-" + name))
       .string();
 }
 
@@ -83,7 +84,8 @@ inline Child spawn(const std::vector<std::string>& args, const std::string& errF
 /// Reads `fd` until `needle` is in the text, EOF, or the deadline.
 inline std::string readUntil(int fd, const std::string& needle, double timeout_s,
                              std::string text = "") {
-  const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
+  const auto deadline =
+      Clock::now() + std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
   char buf[4096];
   while (text.find(needle) == std::string::npos && Clock::now() < deadline) {
     pollfd p{fd, POLLIN, 0};
@@ -98,7 +100,8 @@ inline std::string readUntil(int fd, const std::string& needle, double timeout_s
 /// Exit status of `pid` once it exits within `timeout_s`; -1 if it had to be SIGKILLed, 128+N
 /// when a signal N ended it.
 inline int waitFor(pid_t pid, double timeout_s) {
-  const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
+  const auto deadline =
+      Clock::now() + std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
   int status = 0;
   while (Clock::now() < deadline) {
     if (::waitpid(pid, &status, WNOHANG) == pid)
@@ -258,7 +261,8 @@ class WireClient {
     const auto deadline =
         Clock::now() + std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
     while (frames_.empty() && !eof_) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
       if (left.count() <= 0) break;
       pollfd p{fd_, POLLIN, 0};
       if (::poll(&p, 1, static_cast<int>(left.count())) <= 0) continue;
@@ -269,8 +273,8 @@ class WireClient {
         break;
       }
       decoder_.feed(buf, static_cast<std::size_t>(n), [this](const devices::FrameView& f) {
-        frames_.push_back({f.header.type,
-                           std::vector<std::uint8_t>(f.payload, f.payload + f.payloadSize)});
+        frames_.push_back(
+            {f.header.type, std::vector<std::uint8_t>(f.payload, f.payload + f.payloadSize)});
       });
     }
     if (frames_.empty()) return std::nullopt;
@@ -280,7 +284,8 @@ class WireClient {
   }
   /// The next frame of `type` within `timeout_s` (others are skipped).
   std::optional<Frame> nextOf(devices::MessageType type, double timeout_s) {
-    const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
+    const auto deadline =
+        Clock::now() + std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
     while (Clock::now() < deadline) {
       const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
       auto f = next(left);
@@ -291,7 +296,8 @@ class WireClient {
   }
   /// Reads (and discards) until the peer closes, up to `timeout_s`; true if it closed.
   bool waitEof(double timeout_s) {
-    const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
+    const auto deadline =
+        Clock::now() + std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
     while (!eof_ && Clock::now() < deadline) {
       frames_.clear();
       next(std::chrono::duration<double>(deadline - Clock::now()).count());

@@ -16,7 +16,9 @@ namespace {
 
 using devices::MessageType;
 
-std::uint32_t ecpHash() { return devices::wireSchemaFor("ecp750").hash(); }
+std::uint32_t ecpHash() {
+  return devices::wireSchemaFor("ecp750").hash();
+}
 
 devices::RejectMsg decodeRejectOrFail(const Frame& f) {
   devices::RejectMsg r;
@@ -72,7 +74,8 @@ TEST(EmulatorSurvival, CommandsBeforeAStartAreNotApplied) {
   const auto& schema = devices::wireSchemaFor("ecp750");
   std::int32_t raw[devices::kMaxWireFields] = {20000, 20000};
   std::uint8_t p[64];
-  for (int i = 0; i < 20; ++i) ASSERT_TRUE(c.send(MessageType::Command, p, schema.packCommand(raw, p, sizeof p)));
+  for (int i = 0; i < 20; ++i)
+    ASSERT_TRUE(c.send(MessageType::Command, p, schema.packCommand(raw, p, sizeof p)));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   c.close();
   const Json counters = rig.finish();
@@ -125,7 +128,8 @@ TEST(EmulatorSurvival, EveryPeriodInTheDocumentedRangeIsServed) {
     EXPECT_EQ(a.framePeriod_us, period_us);
     ASSERT_TRUE(c.start(1));
     EXPECT_TRUE(c.nextOf(MessageType::Telemetry, 3.0).has_value())
-        << period_us << " us: no telemetry\n" << one.errors();
+        << period_us << " us: no telemetry\n"
+        << one.errors();
     EXPECT_TRUE(c.nextOf(MessageType::Telemetry, 3.0).has_value()) << period_us << " us";
     EXPECT_TRUE(one.alive()) << period_us << " us: exited with " << one.exitStatus << "\n"
                              << one.errors();
@@ -141,8 +145,8 @@ TEST(EmulatorSurvival, SurvivesSigstopSigcontOfAHostAndAHostKilledWhileStopped) 
   for (int round = 0; round < 3; ++round) {
     const std::string err = tempPath("sigstop-host.err");
     const std::string summary = tempPath("sigstop-summary.json");
-    const Child host = startHost("ecp750", rig.url + "?watchdog_ms=400", {"--duration", "30"},
-                                 err, summary);
+    const Child host =
+        startHost("ecp750", rig.url + "?watchdog_ms=400", {"--duration", "30"}, err, summary);
     // Wait for the handshake (the emulator logs the host's hello).
     const auto deadline = Clock::now() + std::chrono::seconds(15);
     int hellos = 0;
@@ -186,9 +190,9 @@ TEST(EmulatorSurvival, InitialValuesOutsideTheTwinsRangeAreRefused) {
     double value;
     bool accepted;
   };
-  const Case cases[] = {{"q2", 100.0, false},  {"q2", -100.0, false}, {"q2", 1.0, true},
-                        {"w1", 1e30, false},   {"w1", 50.0, true},    {"q1", 1e30, false},
-                        {"q4", 1e12, false},   {"q4", 0.5, true}};
+  const Case cases[] = {{"q2", 100.0, false}, {"q2", -100.0, false}, {"q2", 1.0, true},
+                        {"w1", 1e30, false},  {"w1", 50.0, true},    {"q1", 1e30, false},
+                        {"q4", 1e12, false},  {"q4", 0.5, true}};
   std::uint16_t id = 0;
   for (const Case& k : cases) {
     ASSERT_TRUE(c.setInitial(id, k.signal, k.value));

@@ -16,11 +16,14 @@ namespace {
 
 using devices::MessageType;
 
-std::uint32_t ecpHash() { return devices::wireSchemaFor("ecp750").hash(); }
+std::uint32_t ecpHash() {
+  return devices::wireSchemaFor("ecp750").hash();
+}
 
 /// Waits until the emulator's log shows `count` hellos answered.
 bool waitForHellos(RigProcess& rig, int count, double timeout_s) {
-  const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
+  const auto deadline =
+      Clock::now() + std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
   while (Clock::now() < deadline) {
     const std::string log = rig.errors();
     int n = 0;
@@ -31,6 +34,17 @@ bool waitForHellos(RigProcess& rig, int count, double timeout_s) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   return false;
+}
+
+/// The answer to a Hello: the first HelloAck or Reject (idle Heartbeats may come before it).
+std::optional<Frame> answerToHello(WireClient& c, double timeout_s) {
+  const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
+  while (Clock::now() < deadline) {
+    auto f = c.next(std::chrono::duration<double>(deadline - Clock::now()).count());
+    if (!f) return std::nullopt;
+    if (f->type == MessageType::HelloAck || f->type == MessageType::Reject) return f;
+  }
+  return std::nullopt;
 }
 
 TEST(EmulatorOneHost, BareConnectAndCloseFromAnotherClientDoNotAbortARunningExperiment) {
@@ -89,8 +103,7 @@ TEST(EmulatorOneHost, ASecondHostSendingHelloStartAndCommandsIsRefusedBusyAndCom
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   const auto reject = second.nextOf(MessageType::Reject, 3.0);
-  ASSERT_TRUE(reject.has_value()) << "the second host must be told it is refused\n"
-                                  << rig.errors();
+  ASSERT_TRUE(reject.has_value()) << "the second host must be told it is refused\n" << rig.errors();
   devices::RejectMsg r;
   ASSERT_TRUE(devices::decodeReject(reject->payload.data(), reject->payload.size(), r));
   EXPECT_EQ(r.code, devices::RejectCode::Busy);
@@ -129,7 +142,7 @@ TEST(EmulatorOneHost, AHostSilentPastTheTakeoverTimeIsReplacedButNotBefore) {
   {
     WireClient early(rig.port);
     ASSERT_TRUE(early.hello(ecpHash(), "ecp750"));
-    const auto f = early.next(3.0);
+    const auto f = answerToHello(early, 3.0);
     ASSERT_TRUE(f.has_value()) << rig.errors();
     EXPECT_EQ(f->type, MessageType::Reject) << "within the takeover time the rig is busy";
   }
@@ -137,7 +150,8 @@ TEST(EmulatorOneHost, AHostSilentPastTheTakeoverTimeIsReplacedButNotBefore) {
   WireClient late(rig.port);
   ASSERT_TRUE(late.hello(ecpHash(), "ecp750"));
   EXPECT_TRUE(late.nextOf(MessageType::HelloAck, 3.0).has_value())
-      << "a host silent for more than max(1 s, watchdog) is replaced\n" << rig.errors();
+      << "a host silent for more than max(1 s, watchdog) is replaced\n"
+      << rig.errors();
   EXPECT_TRUE(silent.waitEof(3.0)) << "the replaced connection is closed";
   const Json counters = rig.finish();
   EXPECT_EQ(counters.value("takeovers", 0), 1) << counters.dump();
@@ -151,7 +165,7 @@ TEST(EmulatorOneHost, AHostThatReconnectsAtOnceIsNotRefusedByItsOwnOldConnection
   for (int i = 0; i < 20; ++i) {
     WireClient c(rig.port);
     ASSERT_TRUE(c.hello(ecpHash(), "ecp750"));
-    const auto f = c.next(3.0);
+    const auto f = answerToHello(c, 3.0);
     ASSERT_TRUE(f.has_value()) << i << "\n" << rig.errors();
     ASSERT_EQ(f->type, MessageType::HelloAck) << "connection " << i << " was refused";
   }
@@ -164,9 +178,11 @@ TEST(EmulatorOneHost, ASecondRealCmglabHostExitsWithStatus2AndTheFirstCompletes)
   ASSERT_GT(rig.port, 0) << rig.errors();
   const std::string err1 = tempPath("two-cmglab-1.err"), sum1 = tempPath("two-cmglab-1.json");
   const std::string err2 = tempPath("two-cmglab-2.err"), sum2 = tempPath("two-cmglab-2.json");
-  const Child a = startHost("ecp750", rig.url + "?watchdog_ms=400", {"--duration", "3"}, err1, sum1);
+  const Child a =
+      startHost("ecp750", rig.url + "?watchdog_ms=400", {"--duration", "3"}, err1, sum1);
   ASSERT_TRUE(waitForHellos(rig, 1, 15.0)) << rig.errors() << slurp(err1);
-  const Child b = startHost("ecp750", rig.url + "?watchdog_ms=400", {"--duration", "3"}, err2, sum2);
+  const Child b =
+      startHost("ecp750", rig.url + "?watchdog_ms=400", {"--duration", "3"}, err2, sum2);
   const int statusB = waitFor(b.pid, 30.0);
   const int statusA = waitFor(a.pid, 60.0);
   EXPECT_EQ(statusB, 2) << slurp(err2);

@@ -22,7 +22,8 @@ struct Outcome {
   std::string out, err;
 };
 
-Outcome runRig(const std::vector<std::string>& args, const std::string& name, double timeout_s = 10) {
+Outcome runRig(const std::vector<std::string>& args, const std::string& name,
+               double timeout_s = 10) {
   const std::string errFile = tempPath(name + ".err");
   std::vector<std::string> argv = {env("CMGLAB_RIG_BIN")};
   argv.insert(argv.end(), args.begin(), args.end());
@@ -54,12 +55,14 @@ int countOf(const std::string& text, const std::string& what) {
 }
 
 struct BadOption {
-  const char* name;               // test name
-  std::vector<std::string> args;  // after the program name
+  const char* name;                   // test name
+  std::vector<std::string> args;      // after the program name
   std::vector<std::string> mustName;  // the one error line contains each
 };
 
-void PrintTo(const BadOption& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const BadOption& c, std::ostream* os) {
+  *os << c.name;
+}
 
 class EmulatorOptions : public ::testing::TestWithParam<BadOption> {};
 
@@ -72,30 +75,37 @@ TEST_P(EmulatorOptions, IsRefusedWithExitStatus2AndOneLineNamingIt) {
   ASSERT_EQ(errLines.size(), 1u) << "exactly one line:\n" << o.err;
   EXPECT_EQ(errLines[0].rfind("cmglab-rig: ", 0), 0u) << errLines[0];
   EXPECT_EQ(countOf(errLines[0], "cmglab-rig:"), 1) << "one prefix: " << errLines[0];
-  for (const auto& word : k.mustName) EXPECT_NE(errLines[0].find(word), std::string::npos) << errLines[0];
+  for (const auto& word : k.mustName)
+    EXPECT_NE(errLines[0].find(word), std::string::npos) << errLines[0];
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Bad, EmulatorOptions,
     ::testing::Values(
-        BadOption{"DurationMinusOne", {"--rig", "ecp750", "--duration", "-1"}, {"--duration", "-1"}},
+        BadOption{
+            "DurationMinusOne", {"--rig", "ecp750", "--duration", "-1"}, {"--duration", "-1"}},
         BadOption{"DurationNan", {"--rig", "ecp750", "--duration", "nan"}, {"--duration", "nan"}},
         BadOption{"PeriodZero", {"--rig", "ecp750", "--period", "0"}, {"--period", "0"}},
         BadOption{"PeriodNan", {"--rig", "ecp750", "--period", "nan"}, {"--period", "nan"}},
         BadOption{"PeriodAboveRange", {"--rig", "ecp750", "--period", "500"}, {"--period", "500"}},
         BadOption{"WatchdogZero", {"--rig", "ecp750", "--watchdog", "0"}, {"--watchdog", "0"}},
-        BadOption{"WatchdogMinusFive", {"--rig", "ecp750", "--watchdog", "-5"}, {"--watchdog", "-5"}},
+        BadOption{
+            "WatchdogMinusFive", {"--rig", "ecp750", "--watchdog", "-5"}, {"--watchdog", "-5"}},
         BadOption{"DropAboveOne", {"--rig", "ecp750", "--drop", "2"}, {"--drop", "2"}},
         BadOption{"DelayInfinite", {"--rig", "ecp750", "--delay", "inf"}, {"--delay", "inf"}},
-        BadOption{"OutageForNan", {"--rig", "ecp750", "--outage-for", "nan"}, {"--outage-for", "nan"}},
+        BadOption{
+            "OutageForNan", {"--rig", "ecp750", "--outage-for", "nan"}, {"--outage-for", "nan"}},
         BadOption{"MissingRig", {"--listen", "tcp://127.0.0.1:0"}, {"--rig"}},
         BadOption{"UnknownRig", {"--rig", "nosuchrig"}, {"nosuchrig"}},
         BadOption{"PeriodNotANumber", {"--rig", "ecp750", "--period", "abc"}, {"--period", "abc"}},
         BadOption{"UnknownOption", {"--rig", "ecp750", "--bogus"}, {"--bogus"}},
-        BadOption{"MalformedListen", {"--rig", "ecp750", "--listen", "bogus"}, {"--listen", "bogus"}},
-        BadOption{"ListenPortOutOfRange", {"--rig", "ecp750", "--listen", "tcp://127.0.0.1:70000"},
+        BadOption{
+            "MalformedListen", {"--rig", "ecp750", "--listen", "bogus"}, {"--listen", "bogus"}},
+        BadOption{"ListenPortOutOfRange",
+                  {"--rig", "ecp750", "--listen", "tcp://127.0.0.1:70000"},
                   {"--listen", "70000"}},
-        BadOption{"UnknownParameter", {"--rig", "ecp750", "--set", "plant.nosuch=1"}, {"plant.nosuch"}}),
+        BadOption{
+            "UnknownParameter", {"--rig", "ecp750", "--set", "plant.nosuch=1"}, {"plant.nosuch"}}),
     [](const ::testing::TestParamInfo<BadOption>& info) { return std::string(info.param.name); });
 
 /// A socket bound (and listening, unless told not to) on 127.0.0.1 or 0.0.0.0, port chosen by
@@ -126,7 +136,9 @@ struct Holder {
   bool anyAddress;
   bool reuse;
 };
-void PrintTo(const Holder& h, std::ostream* os) { *os << h.name; }
+void PrintTo(const Holder& h, std::ostream* os) {
+  *os << h.name;
+}
 
 class EmulatorPortInUse : public ::testing::TestWithParam<Holder> {};
 
@@ -142,13 +154,14 @@ TEST_P(EmulatorPortInUse, IsExitStatus2AddressInUse) {
   EXPECT_EQ(lines(o.err).size(), 1u) << o.err;
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Listening, EmulatorPortInUse,
-    ::testing::Values(Holder{"ByLoopback", false, false},
-                      Holder{"ByLoopbackWithReuseAddr", false, true},
-                      Holder{"ByAnyAddress", true, false},
-                      Holder{"ByAnyAddressWithReuseAddr", true, true}),
-    [](const ::testing::TestParamInfo<Holder>& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(Listening, EmulatorPortInUse,
+                         ::testing::Values(Holder{"ByLoopback", false, false},
+                                           Holder{"ByLoopbackWithReuseAddr", false, true},
+                                           Holder{"ByAnyAddress", true, false},
+                                           Holder{"ByAnyAddressWithReuseAddr", true, true}),
+                         [](const ::testing::TestParamInfo<Holder>& info) {
+                           return std::string(info.param.name);
+                         });
 
 TEST(EmulatorPortInUse, BoundWithReuseAddrButNotYetListeningIsExitStatus2AddressInUse) {
   // Another program reserved the port (bind with SO_REUSEADDR, listen to follow): before, the
@@ -177,8 +190,8 @@ TEST(EmulatorPortInUse, AFixedPortIsBoundAgainRightAfterTheEmulatorClosedItsConn
     first.finish();  // closes the connection from the emulator's side
     EXPECT_TRUE(c.waitEof(3.0));
   }
-  const Outcome o = runRig({"--rig", "ecp750", "--listen", "tcp://127.0.0.1:" + std::to_string(port),
-                            "--duration", "0.3"},
+  const Outcome o = runRig({"--rig", "ecp750", "--listen",
+                            "tcp://127.0.0.1:" + std::to_string(port), "--duration", "0.3"},
                            "restart-second");
   EXPECT_EQ(o.status, 0) << o.err;
 }
@@ -195,8 +208,8 @@ TEST(EmulatorPortInUse, ByAnotherEmulatorIsExitStatus2AddressInUse) {
 }
 
 TEST(EmulatorListen, ANonLoopbackAddressWarnsThatTheRigIsControllableFromTheNetwork) {
-  const Outcome o = runRig({"--rig", "ecp750", "--listen", "tcp://0.0.0.0:0", "--duration", "0.3"},
-                           "listen-any");
+  const Outcome o =
+      runRig({"--rig", "ecp750", "--listen", "tcp://0.0.0.0:0", "--duration", "0.3"}, "listen-any");
   EXPECT_EQ(o.status, 0) << o.err;
   EXPECT_NE(o.err.find("warning"), std::string::npos) << o.err;
   EXPECT_NE(o.err.find("network"), std::string::npos) << o.err;

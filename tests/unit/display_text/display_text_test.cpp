@@ -20,7 +20,9 @@ struct Case {
 };
 
 // ctest shows the case's name, not a byte dump of it.
-void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.name;
+}
 
 class DisplayText : public ::testing::TestWithParam<Case> {};
 
@@ -32,15 +34,24 @@ INSTANTIATE_TEST_SUITE_P(
     Cases, DisplayText,
     ::testing::Values(
         Case{"PlainTextIsUnchanged", "cmglab-rig 0.1.0", "cmglab-rig 0.1.0"},
-        Case{"NonAsciiLettersAreUnchanged", "Pr\xc3\xbc" "fstand \xe9\x99\x80\xe8\x9e\xba",
-             "Pr\xc3\xbc" "fstand \xe9\x99\x80\xe8\x9e\xba"},
+        Case{"NonAsciiLettersAreUnchanged",
+             "Pr\xc3\xbc"
+             "fstand \xe9\x99\x80\xe8\x9e\xba",
+             "Pr\xc3\xbc"
+             "fstand \xe9\x99\x80\xe8\x9e\xba"},
         Case{"TerminalEscapesAreEscaped", "\x1b]0;PWNED\x07\x1b[2J\x1b[31mEVIL",
              "\\x1b]0;PWNED\\x07\\x1b[2J\\x1b[31mEVIL"},
         Case{"NewlinesTabsAndReturnsAreEscaped", "a\nb\tc\rd", "a\\nb\\tc\\rd"},
         Case{"NulAndDelAreEscaped", std::string("a\0b\x7f", 4), "a\\x00b\\x7f"},
         Case{"BackslashIsDoubled", "C:\\x1b", "C:\\\\x1b"},
-        Case{"C1ControlsAreEscaped", "\xc2\x9b" "31m", "\\u009b31m"},
-        Case{"BidiOverridesAreEscaped", "abc\xe2\x80\xae" "def", "abc\\u202edef"},
+        Case{"C1ControlsAreEscaped",
+             "\xc2\x9b"
+             "31m",
+             "\\u009b31m"},
+        Case{"BidiOverridesAreEscaped",
+             "abc\xe2\x80\xae"
+             "def",
+             "abc\\u202edef"},
         Case{"InvalidUtf8BytesAreEscaped", "ok\xff\xfe", "ok\\xff\\xfe"},
         Case{"OverlongEncodingIsEscaped", "\xc0\xaf", "\\xc0\\xaf"},
         Case{"SurrogateEncodingIsEscaped", "\xed\xa0\x80", "\\xed\\xa0\\x80"},
