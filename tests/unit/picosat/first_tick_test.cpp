@@ -37,7 +37,7 @@ double maxGimbalCommand(const ControlSession& s) {
 }
 
 TEST(FirstTick, AnIdleFirstStepCommandsZeroGimbalRatesFromTheVeryFirstTick) {
-  auto s = sessionWith(R"({"rig": "picosat", "steps": [
+  auto s = sessionWith(R"({"name": "first tick", "rig": "picosat", "steps": [
       {"name": "idle", "mode": "idle", "duration": 0.01}]})");
   s->tick();
   EXPECT_EQ(s->signalValues()[s->signals().indexOf("seq.step")], 0.0);
@@ -47,7 +47,7 @@ TEST(FirstTick, AnIdleFirstStepCommandsZeroGimbalRatesFromTheVeryFirstTick) {
 TEST(FirstTick, AHoldFirstStepStillCommandsTheHoldLawOnTheFirstTick) {
   // The control: the same start in hold mode does command the gimbals on tick 0, so the zero
   // above is the idle mode's doing and not a tick that computes nothing.
-  auto s = sessionWith(R"({"rig": "picosat", "steps": [
+  auto s = sessionWith(R"({"name": "first tick", "rig": "picosat", "steps": [
       {"name": "hold", "mode": "hold", "duration": 0.01}]})");
   s->tick();
   EXPECT_GT(maxGimbalCommand(*s), 1e-4);
