@@ -226,12 +226,12 @@ void WidgetsTest::stopKeyWorksFromAnyFocusWhileLive() {
   edit->setFocus();
   QSignalSpy spy(stop, &widgets::StopPanel::stopRequested);
   QTest::keyClick(edit, Qt::Key_Escape);
-  QCOMPARE(spy.count(), 0);  // idle: nothing to stop, Esc stays Esc
+  QCOMPARE(spy.count(), 1);  // idle too: the key does what the button does (issue 12 item 3)
   stop->setSafety("Running", QString(), false);
   QTest::keyClick(edit, Qt::Key_Escape);
-  QCOMPARE(spy.count(), 1);  // one press, one request, even with an editor focused
+  QCOMPARE(spy.count(), 2);  // one press, one request, even with an editor focused
   QTest::mouseClick(stop->stopButton(), Qt::LeftButton);
-  QCOMPARE(spy.count(), 2);
+  QCOMPARE(spy.count(), 3);
   QVERIFY(!stop->stopButton()->isDefault());
   stop->setSafety("Faulted", "StopCommand", true);
   QVERIFY(stop->faultText().contains("FAULT LATCHED"));
