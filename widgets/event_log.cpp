@@ -21,6 +21,9 @@ EventLog::EventLog(QWidget* parent, int maxLines) : QWidget(parent), maxLines_(m
   view_->setReadOnly(true);
   view_->setFont(QFont(QStringLiteral("monospace"), font().pointSize()));
   view_->setLineWrapMode(QPlainTextEdit::NoWrap);
+  // Two lines at the least: a short dock shows the newest lines in the view's own scroll range
+  // instead of cutting the view off below the filter row.
+  view_->setMinimumHeight(2 * view_->fontMetrics().lineSpacing() + 2 * view_->frameWidth() + 4);
   filter_ = new QComboBox(this);
   filter_->setObjectName("eventLogFilter");
   filter_->addItem(tr("All events"), static_cast<int>(Level::Info));
@@ -67,28 +70,31 @@ void EventLog::append(double t, Level level, const QString& text, const QString&
   QScrollBar* bar = view_->verticalScrollBar();
   const int before = bar->value();
   if (!key.isEmpty()) {
-    // The same report again, within the last few lines: that line is rewritten in place, so a
-    // burst of reports is one line however many other lines come between.
+    // The same report again, within the last few lines: the old line goes and the new one is
+    // appended, so a burst of reports is one line (the newest) however many lines come between.
     int shownAfter = 0;
     for (int back = 0; back < kKeyedReach && back < static_cast<int>(lines_.size()); ++back) {
-      Line& l = lines_[lines_.size() - 1 - static_cast<std::size_t>(back)];
-      if (l.key == key) {
-        const bool wasShown = shown(l);
-        l = Line{t, level, text, key};
-        if (wasShown && shown(l)) {
+      const auto at = lines_.end() - 1 - back;
+      if (at->key == key) {
+        if (shown(*at)) {
           QTextBlock block = view_->document()->lastBlock();
           for (int i = 0; i < shownAfter && block.isValid(); ++i) block = block.previous();
           QTextCursor c(block);
-          c.movePosition(QTextCursor::StartOfBlock);
-          c.movePosition(QTextCursor::EndOfBlock, QTextCursor::KeepAnchor);
-          c.insertHtml(html(l));  // replaces the line's text, the block stays
-        } else {
-          rebuild();
+          if (block.previous().isValid()) {
+            // With the separator before it.
+            c.movePosition(QTextCursor::PreviousBlock);
+            c.movePosition(QTextCursor::EndOfBlock);
+            c.setPosition(block.position() + block.length() - 1, QTextCursor::KeepAnchor);
+          } else {
+            c.movePosition(QTextCursor::EndOfBlock, QTextCursor::KeepAnchor);
+            if (block.next().isValid()) c.movePosition(QTextCursor::NextCharacter, QTextCursor::KeepAnchor);
+          }
+          c.removeSelectedText();
         }
-        keepPosition(before);
-        return;
+        lines_.erase(at);
+        break;
       }
-      if (shown(l)) ++shownAfter;
+      if (shown(*at)) ++shownAfter;
     }
   }
   lines_.push_back(Line{t, level, text, key});

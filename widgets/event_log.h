@@ -27,7 +27,8 @@ class EventLog : public QWidget {
   explicit EventLog(QWidget* parent = nullptr, int maxLines = 5000);
 
   /// Appends "[  12.345 s] text"; t < 0 omits the time (events outside a run). A non-empty
-  /// `key` rewrites the line with that key instead, when it is among the last 20 lines.
+  /// `key` replaces the line with that key (removed, this one appended) when it is among the
+  /// last 20 lines.
   void append(double t, Level level, const QString& text, const QString& key = QString());
   /// True when any line (shown or filtered out) contains `text` (tests, and "find in log").
   bool contains(const QString& text) const;

@@ -57,6 +57,7 @@ SequencePanel::SequencePanel(QWidget* parent) : QWidget(parent) {
   steps_->setHeaderLabels({tr("Step"), tr("Mode"), tr("Status"), tr("Exit")});
   steps_->setRootIsDecorated(true);
   steps_->header()->setSectionResizeMode(0, QHeaderView::ResizeToContents);
+  steps_->setMinimumHeight(4 * steps_->fontMetrics().lineSpacing() + 30);
   progress_ = new QProgressBar(this);
   progress_->setObjectName("sequenceProgress");
   progress_->setFormat(tr("%v / %m steps"));
@@ -67,7 +68,12 @@ SequencePanel::SequencePanel(QWidget* parent) : QWidget(parent) {
   checks_->setHorizontalHeaderLabels({tr("Acceptance check"), tr("Value"), tr("Limit"), tr("Result")});
   checks_->verticalHeader()->hide();
   checks_->setEditTriggers(QAbstractItemView::NoEditTriggers);
-  checks_->horizontalHeader()->setStretchLastSection(true);
+  // The check's name takes what is left (elided, full text in its tooltip); value, limit and
+  // result are always whole, so the table never needs scrolling sideways.
+  checks_->horizontalHeader()->setStretchLastSection(false);
+  checks_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
+  for (int c = 1; c < 4; ++c) checks_->horizontalHeader()->setSectionResizeMode(c, QHeaderView::ResizeToContents);
+  checks_->setTextElideMode(Qt::ElideRight);
   checks_->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
   checks_->setSizeAdjustPolicy(QAbstractScrollArea::AdjustToContents);
   verdict_ = new QLabel(this);
@@ -108,8 +114,10 @@ SequencePanel::SequencePanel(QWidget* parent) : QWidget(parent) {
   box->addWidget(progress_);
   box->addWidget(state_);
   box->addWidget(verdict_);
-  box->addWidget(steps_, 1);
+  // The checks before the steps: the outcome stays in sight in a short dock; the step tree is
+  // what gives way (it scrolls inside itself).
   box->addWidget(checks_);
+  box->addWidget(steps_, 1);
   box->addWidget(description_);
 
   connect(presets_, qOverload<int>(&QComboBox::activated), this, [this](int i) {
@@ -208,11 +216,11 @@ void SequencePanel::setSequence(const core::Sequence* sequence) {
   for (int r = 0; r < checks_->rowCount(); ++r) {
     const auto& c = checkSpecs_[static_cast<std::size_t>(r)];
     checks_->setItem(r, 0, new QTableWidgetItem(QString::fromStdString(c.name)));
+    checks_->item(r, 0)->setToolTip(QString::fromStdString(c.name));
     checks_->setItem(r, 1, new QTableWidgetItem(QStringLiteral("—")));
     checks_->setItem(r, 2, new QTableWidgetItem(QStringLiteral("%1(%2) %3").arg(core::toString(c.stat), QString::fromStdString(c.signal), limitText(c))));
     checks_->setItem(r, 3, new QTableWidgetItem(tr("pending")));
   }
-  checks_->resizeColumnsToContents();
   fitCheckTable();
   resetProgress();
 }
@@ -285,15 +293,15 @@ void SequencePanel::updateVerdict() {
                .arg(QString::fromStdString(c.name), checks_->item(firstFail, 1)->text(),
                     core::toString(c.stat), QString::fromStdString(c.signal), limitText(c));
     if (fail > 1) text += tr(" (and %n more failed)", nullptr, fail - 1);
-    style = "color: white; background: #b00000; font-weight: bold; font-size: 13pt; padding: 4px;";
+    style = "color: white; background: #b00000; font-weight: bold; font-size: 12pt; padding: 3px;";
   } else if (notJudged > 0) {
-    text = tr("NOT JUDGED — %1/%2 checks passed before the run stopped").arg(pass).arg(n);
     const QString why = checks_->item(n - 1, 3)->toolTip();
+    text = pass > 0 ? tr("NOT JUDGED — %1/%2 passed, the rest not judged").arg(pass).arg(n) : tr("NOT JUDGED");
     if (!why.isEmpty()) text += QStringLiteral(": ") + why;
-    style = "color: black; background: #d8d8d8; font-weight: bold; font-size: 13pt; padding: 4px;";
+    style = "color: black; background: #d8d8d8; font-weight: bold; font-size: 12pt; padding: 3px;";
   } else {
     text = tr("PASS %1/%2").arg(pass).arg(n);
-    style = "color: white; background: #207020; font-weight: bold; font-size: 13pt; padding: 4px;";
+    style = "color: white; background: #207020; font-weight: bold; font-size: 12pt; padding: 3px;";
   }
   verdict_->setText(text);
   verdict_->setStyleSheet(style);
@@ -354,7 +362,6 @@ void SequencePanel::setCheckResult(int check, bool pass, double value) {
   checks_->item(check, 1)->setText(QString::number(value, 'g', 5));
   checks_->item(check, 3)->setText(pass ? tr("PASS") : tr("FAIL"));
   checks_->item(check, 3)->setBackground(pass ? QColor(190, 240, 190) : QColor(255, 190, 190));
-  checks_->resizeColumnsToContents();
   updateVerdict();
 }
 

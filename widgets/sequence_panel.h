@@ -2,7 +2,7 @@
 // The sequence panel: open a sequence file or pick one of the rig's presets, see its steps (repeat
 // blocks indented) with the current one highlighted and the progress, and start / pause /
 // single-step / abort it; the acceptance checks and their results are listed at the end.
-// When the sequence ends, a verdict banner above the steps says PASS n/n, or FAIL with the failed
+// When the sequence ends, a verdict banner above the checks and steps says PASS n/n, or FAIL with the failed
 // check's name, value and limit (or why the checks were not judged). After a STOP or an Abort
 // the step that was running reads "stopped" / "aborted", not "running".
 //

@@ -16,7 +16,7 @@ DockSizes defaultDockSizes(const QSize& size) {
   DockSizes d;
   // The plots keep at least about half of the width; the side columns shrink first.
   d.rightWidth = std::clamp(size.width() * 28 / 100, 300, 420);
-  d.leftWidth = std::clamp(size.width() * 21 / 100, 240, 320);
+  d.leftWidth = std::clamp(size.width() * 23 / 100, 250, 330);  // the parameter buttons in one row
   // Below ~900 px the log is a strip: the stacked charts need their minimum height.
   d.bottomHeight = size.height() < 900 ? std::max(110, size.height() / 6) : 220;
   return d;
