@@ -172,8 +172,13 @@ void PlotTabs::applyToolbar() {
 void PlotTabs::refresh() {
   const int current = tabs_->currentIndex();
   const auto charts = chartsIn(current);
-  for (StripChart* c : charts) c->refresh();
-  alignAxes(charts);
+  int replots = 0;
+  for (StripChart* c : charts) {
+    const int before = c->replotCount();
+    c->refresh();
+    replots += c->replotCount() - before;
+  }
+  if (replots > 0) alignAxes(charts);  // tick labels change only with a replot
   if (auto* p = qobject_cast<XyPlot*>(tabs_->widget(current))) p->refresh();
 }
 

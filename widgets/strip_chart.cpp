@@ -279,7 +279,7 @@ void StripChart::updateAxisTitle() {
   // Measured in the font the title is drawn in (Qwt's bold title font), against the axis' own
   // length; a chart too short even for the units gets them in a smaller font, never cut.
   const QwtScaleWidget* axis = axisWidget(QwtPlot::yLeft);
-  const int room = std::max(std::min(canvas()->height(), axis->height()) - 4, 30);
+  const int room = std::max(std::min(canvas()->height(), axis->height()) - 8, 30);
   QFont font = titleFont_;
   QFontMetrics fm(font);
   if (fm.horizontalAdvance(title) > room && !full.isEmpty()) title = brief.join(QStringLiteral(" · "));
@@ -341,6 +341,10 @@ void StripChart::refresh() {
   if (!dirty_ && buffer_ == shownBuffer_ && (paused_ || total == shownTotal_) && end == shownT1_ &&
       end - window_s_ == shownT0_ && size() == shownSize_)
     return;
+  dirty_ = false;
+  // The canvas may have shrunk since the last resize (the legend appears with the first curve):
+  // fit the y title to the axis as it is now.
+  updateAxisTitle();
   dirty_ = false;
   shownBuffer_ = buffer_;
   shownTotal_ = total;

@@ -344,8 +344,12 @@ void PlotWindowTest::screenshotsOfThePlotTabs() {
   shoot("Roll phase φ–dφ/dt", "gyrobike-roll-phase.png");
   run->setRealtime(true);  // the slew under way, as a user sees it
   QCOMPARE(w_->openRig("picosat"), QString());
+  QVERIFY(w_->sequencePanel()->selectPreset("yaw-slew-30.json"));
   QCOMPARE(run->start(), QString());
   QTRY_VERIFY_WITH_TIMEOUT(run->runTime() > 4.0 || run->runEnded(), 60000);
+  tabs->tabs()->setCurrentIndex(tabIndex(tabs, app::kEnvelopeTab));
+  QTRY_VERIFY2_WITH_TIMEOUT(w_->envelopePanel()->numbersText().startsWith("H ="), 
+                            qPrintable(w_->envelopePanel()->numbersText()), 5000);
   shoot(app::kEnvelopeTab, "picosat-envelope.png");
   shoot("Momentum && singularity", "picosat-momentum.png");
   if (!run->runEnded()) run->abort();
