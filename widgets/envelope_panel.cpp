@@ -90,9 +90,11 @@ void EnvelopePanel::setMomentum(const QVector3D& h, const std::vector<QVector3D>
   distance_ = distance;
   ++momentumUpdates_;
   // Engineering notation (exponent a multiple of 3): 3.6e-4 reads 360e-6, never 0.00.
-  auto num = [](double v) {
+  // Float noise of a component (1e-21 beside 1e-6) is shown as 0.
+  const double floor = 1e-6 * h.length();
+  auto num = [floor](double v) {
     if (!std::isfinite(v)) return QStringLiteral("—");
-    if (v == 0.0) return QStringLiteral("0");
+    if (v == 0.0 || std::abs(v) < floor) return QStringLiteral("0");
     const double a = std::abs(v);
     if (a >= 1e-3 && a < 1e4) return QString::number(v, 'g', 4);
     const int e = static_cast<int>(std::floor(std::log10(a) / 3.0)) * 3;
