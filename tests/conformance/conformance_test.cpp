@@ -319,7 +319,7 @@ class DeviceConformance : public ::testing::TestWithParam<Case> {};
 
 TEST_P(DeviceConformance, HandshakeReportsTheFirmwareTheHostsSchemaHashAndTheRequestedPeriod) {
   const Case c = GetParam();
-  DeviceProgram device(c, {}, tagOf(c, "handshake"));
+  DeviceProgram device(c, {"--watchdog", "1000"}, tagOf(c, "handshake"));
   ASSERT_FALSE(device.url.empty()) << device.stdoutText << slurp(device.log);
   const auto r = runCmglab(c, device.hostUrl(), tagOf(c, "handshake"));
   const Json counters = device.finish();
@@ -345,7 +345,7 @@ TEST_P(DeviceConformance, HandshakeReportsTheFirmwareTheHostsSchemaHashAndTheReq
 
 TEST_P(DeviceConformance, ShortSequenceRunsEveryStepWithCommandsAndTelemetryOnACleanLink) {
   const Case c = GetParam();
-  DeviceProgram device(c, {}, tagOf(c, "sequence"));
+  DeviceProgram device(c, {"--watchdog", "1000"}, tagOf(c, "sequence"));
   ASSERT_FALSE(device.url.empty()) << device.stdoutText << slurp(device.log);
   const auto r = runCmglab(c, device.hostUrl(), tagOf(c, "sequence"));
   const Json counters = device.finish();
@@ -377,7 +377,10 @@ TEST_P(DeviceConformance, ShortSequenceRunsEveryStepWithCommandsAndTelemetryOnAC
 TEST_P(DeviceConformance, OutageTripsTheFirmwareWatchdogStopsTheMotorsAndFaultsTheRun) {
   const Case c = GetParam();
   // Silent both ways from 3 s to 4.5 s of the device's clock; the run lasts long enough to meet it.
-  DeviceProgram device(c, {"--outage-every", "3", "--outage-for", "1.5"}, tagOf(c, "outage"));
+  // A 500 ms firmware watchdog: well inside the 1.5 s outage, well above the scheduling stalls
+  // of a loaded 2-core CI machine (a 100 ms one tripped there before the outage began).
+  DeviceProgram device(c, {"--outage-every", "3", "--outage-for", "1.5", "--watchdog", "500"},
+                       tagOf(c, "outage"));
   ASSERT_FALSE(device.url.empty()) << device.stdoutText << slurp(device.log);
   const auto r = runCmglab(c, device.hostUrl(), tagOf(c, "outage"), {"--duration", "8"});
   const Json counters = device.finish();
@@ -411,7 +414,8 @@ TEST_P(DeviceConformance, ForeignSchemaHashIsRefusedAtHelloWithExitStatus2) {
 
 TEST_P(DeviceConformance, CorruptedFramesAreCountedByTheHostAndTheRunStillCompletes) {
   const Case c = GetParam();
-  DeviceProgram device(c, {"--corrupt", "0.05", "--seed", "7"}, tagOf(c, "corrupt"));
+  DeviceProgram device(c, {"--corrupt", "0.05", "--seed", "7", "--watchdog", "1000"},
+                       tagOf(c, "corrupt"));
   ASSERT_FALSE(device.url.empty()) << device.stdoutText << slurp(device.log);
   const auto r = runCmglab(c, device.hostUrl(), tagOf(c, "corrupt"));
   const Json counters = device.finish();

@@ -299,13 +299,16 @@ void MainWindowTest::tcpDeviceLostMidRunEndsInSafeState() {
   QVERIFY(run->timing().period_s > 0.0);
   QVERIFY(w_->statusPanel()->text().contains("link up"));
 
-  emulator.kill();
-  QVERIFY(emulator.waitForFinished(5000));
-  // The window keeps handling events while the loop detects the loss and stops safely.
+  // The window keeps handling events while the loop detects the loss and stops safely: a 20 ms
+  // heartbeat counts from the kill on, and the wait for the emulator's end spins the event loop
+  // (a blocking waitForFinished did not, and on a loaded machine the fault could latch before
+  // the heartbeat started, leaving nothing to count).
   int ticks = 0;
   QTimer heartbeat;
   connect(&heartbeat, &QTimer::timeout, [&ticks] { ++ticks; });
   heartbeat.start(20);
+  emulator.kill();
+  QTRY_VERIFY_WITH_TIMEOUT(emulator.state() == QProcess::NotRunning, 5000);
   QTRY_VERIFY_WITH_TIMEOUT(run->faultLatched(), 10000);
   QTRY_VERIFY_WITH_TIMEOUT(run->state() == core::LoopState::Faulted || run->runEnded(), 10000);
   QVERIFY2(run->faultText().contains("link", Qt::CaseInsensitive), qPrintable(run->faultText()));

@@ -28,7 +28,7 @@ struct Result {
 Result run(const std::string& args, const std::string& envPrefix = "") {
   const std::string out = ::testing::TempDir() + "hardening-output.txt";
   const std::string cmd =
-      "exec " + envPrefix + std::string(CMGLAB_BINARY) + " " + args + " > " + out + " 2>&1";
+      envPrefix + "exec " + std::string(CMGLAB_BINARY) + " " + args + " > " + out + " 2>&1";
   Result r;
   const auto start = std::chrono::steady_clock::now();
   const pid_t pid = fork();

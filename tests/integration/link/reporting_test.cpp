@@ -89,10 +89,6 @@ void PrintTo(const HelloTimeoutCase& c, std::ostream* os) { *os << c.name; }
 
 class LinkHelloTimeout : public ::testing::TestWithParam<HelloTimeoutCase> {};
 
-// gtest_discover_tests puts the printed parameter into the ctest name ("# GetParam() = ..."):
-// print the case's name, not its bytes.
-[[maybe_unused]] void PrintTo(const HelloTimeoutCase& c, std::ostream* os) { *os << c.name; }
-
 TEST_P(LinkHelloTimeout, TheMessageNamesWhatTheDecoderSaw) {
   Emulator emu("ecp750", {}, std::string("hello-") + GetParam().name);
   ASSERT_FALSE(emu.url.empty()) << emu.stdoutText;
