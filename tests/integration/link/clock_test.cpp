@@ -13,6 +13,10 @@ namespace {
 
 using devices::MessageType;
 
+// These runs test the clock, not the link watchdog: widened so that a loaded machine's stall at
+// start-up does not end them as link_lost.
+const std::string kQuiet = "?watchdog_ms=1000&failsafe_ms=1000";
+
 /// Applies `clock(deviceTime_us, t)` to every device timestamp the host sees.
 ProxyFilter deviceClock(std::function<std::uint32_t(std::uint32_t, double)> clock) {
   return [clock](Dir d, ProxyFrame& f, double t) {
@@ -48,7 +52,7 @@ TEST(LinkClock, ADeviceClockDriftingAt1000PpmKeepsLatencyTruthful) {
                      if (*base < 0) *base = x;
                      return static_cast<std::uint32_t>(x + (static_cast<std::int64_t>(x) - *base) / 1000);
                    }));
-  const auto r = runCmglab("ecp750", proxy.url(), "drift", {"--duration", "6"});
+  const auto r = runCmglab("ecp750", proxy.url() + kQuiet, "drift", {"--duration", "6"});
   emu.finish();
   EXPECT_EQ(r.exitCode, 0) << r.output;
   expectSaneLatency(r.summary["link"]);
@@ -60,7 +64,7 @@ TEST(LinkClock, AFiveSecondDeviceClockStepIsCorrected) {
   FrameProxy proxy(emu.url, deviceClock([](std::uint32_t x, double t) {
                      return t >= 2.0 ? x + 5'000'000u : x;
                    }));
-  const auto r = runCmglab("ecp750", proxy.url(), "step", {"--duration", "4"});
+  const auto r = runCmglab("ecp750", proxy.url() + kQuiet, "step", {"--duration", "4"});
   emu.finish();
   EXPECT_EQ(r.exitCode, 0) << r.output;
   expectSaneLatency(r.summary["link"]);
@@ -76,7 +80,7 @@ TEST(LinkClock, AHelloAckEchoingATimeTheHostNeverSentIsNotUsedForTheOffset) {
       putU32(f.payload, 4, getU32(f.payload, 4) + 10'000'000u);
     return true;
   });
-  const auto r = runCmglab("ecp750", proxy.url(), "echo", {"--duration", "3"});
+  const auto r = runCmglab("ecp750", proxy.url() + kQuiet, "echo", {"--duration", "3"});
   emu.finish();
   EXPECT_EQ(r.exitCode, 0) << r.output;
   expectSaneLatency(r.summary["link"]);
@@ -93,7 +97,7 @@ TEST(LinkClock, HeartbeatEchoesOfTimesNeverSentAreRejected) {
       putU32(f.payload, 0, getU32(f.payload, 0) - 1000u);
     return true;
   });
-  const auto r = runCmglab("ecp750", proxy.url(), "fake-echo", {"--duration", "2"});
+  const auto r = runCmglab("ecp750", proxy.url() + kQuiet, "fake-echo", {"--duration", "2"});
   emu.finish();
   EXPECT_EQ(r.exitCode, 0) << r.output;
   EXPECT_GE(r.summary["link"].value("rejected_echoes", 0), 10) << r.summary["link"].dump(1);
