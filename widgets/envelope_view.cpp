@@ -31,7 +31,9 @@ class ScaledFormatter : public QValue3DAxisFormatter {
   ScaledFormatter(double factor, int decimals) : factor_(factor), decimals_(decimals) {}
 
  protected:
-  QValue3DAxisFormatter* createNewInstance() const override { return new ScaledFormatter(factor_, decimals_); }
+  QValue3DAxisFormatter* createNewInstance() const override {
+    return new ScaledFormatter(factor_, decimals_);
+  }
   void populateCopy(QValue3DAxisFormatter& copy) const override {
     QValue3DAxisFormatter::populateCopy(copy);
     auto& c = static_cast<ScaledFormatter&>(copy);
@@ -68,7 +70,9 @@ QScatter3DSeries* makeSeries(const QString& name, const QColor& color, float siz
 }
 
 // Q3DScatter's y axis is vertical: show body z up (x, z, y) so the pyramid stands upright.
-QVector3D toGraph(const QVector3D& p) { return QVector3D(p.x(), p.z(), p.y()); }
+QVector3D toGraph(const QVector3D& p) {
+  return QVector3D(p.x(), p.z(), p.y());
+}
 
 QScatterDataArray* toArray(const std::vector<QVector3D>& points) {
   auto* array = new QScatterDataArray;
@@ -85,10 +89,14 @@ EnvelopeView::EnvelopeView(QWidget* parent) : QWidget(parent) {
   graph_->activeTheme()->setType(Q3DTheme::ThemeQt);
   graph_->setShadowQuality(QAbstract3DGraph::ShadowQualityNone);
   graph_->scene()->activeCamera()->setCameraPreset(Q3DCamera::CameraPresetIsometricRight);
-  for (auto* axis : {graph_->axisX(), graph_->axisY(), graph_->axisZ()}) axis->setTitleVisible(true);
-  series_[0] = makeSeries(tr("external envelope"), surfaceColor(SurfaceClass::External), 0.04f, QAbstract3DSeries::MeshPoint);
-  series_[1] = makeSeries(tr("internal, hyperbolic"), surfaceColor(SurfaceClass::Hyperbolic), 0.04f, QAbstract3DSeries::MeshPoint);
-  series_[2] = makeSeries(tr("internal, elliptic"), surfaceColor(SurfaceClass::Elliptic), 0.05f, QAbstract3DSeries::MeshPoint);
+  for (auto* axis : {graph_->axisX(), graph_->axisY(), graph_->axisZ()})
+    axis->setTitleVisible(true);
+  series_[0] = makeSeries(tr("external envelope"), surfaceColor(SurfaceClass::External), 0.04f,
+                          QAbstract3DSeries::MeshPoint);
+  series_[1] = makeSeries(tr("internal, hyperbolic"), surfaceColor(SurfaceClass::Hyperbolic), 0.04f,
+                          QAbstract3DSeries::MeshPoint);
+  series_[2] = makeSeries(tr("internal, elliptic"), surfaceColor(SurfaceClass::Elliptic), 0.05f,
+                          QAbstract3DSeries::MeshPoint);
   trail_ = makeSeries(tr("H trail"), trailColor(), 0.05f, QAbstract3DSeries::MeshSphere);
   // H as an arrow from the origin: a shaft of small spheres and an arrow head at H.
   shaft_ = makeSeries(tr("H"), momentumColor(), 0.04f, QAbstract3DSeries::MeshSphere);
@@ -115,7 +123,8 @@ void EnvelopeView::setSurfaces(const std::vector<EnvelopePoint>& points, float r
   unit_ = momentumUnit(r);
   const double step = r / 2.0 / unit_.factor;
   decimals_ = 0;
-  while (decimals_ < 6 && std::abs(step * std::pow(10.0, decimals_) - std::round(step * std::pow(10.0, decimals_))) > 1e-6)
+  while (decimals_ < 6 && std::abs(step * std::pow(10.0, decimals_) -
+                                   std::round(step * std::pow(10.0, decimals_))) > 1e-6)
     ++decimals_;
   const QString titles[3] = {QStringLiteral("Hx"), QStringLiteral("Hz"), QStringLiteral("Hy")};
   QValue3DAxis* axes[3] = {graph_->axisX(), graph_->axisY(), graph_->axisZ()};
@@ -126,7 +135,8 @@ void EnvelopeView::setSurfaces(const std::vector<EnvelopePoint>& points, float r
     axes[i]->setSubSegmentCount(1);
     axes[i]->setTitle(QStringLiteral("%1 [%2]").arg(titles[i], unit_.text));
   }
-  const QString format = QStringLiteral("@seriesName: (@xLabel, @zLabel, @yLabel) %1").arg(unit_.text);
+  const QString format =
+      QStringLiteral("@seriesName: (@xLabel, @zLabel, @yLabel) %1").arg(unit_.text);
   for (auto* s : series_) s->setItemLabelFormat(format);
   for (auto* s : {trail_, shaft_, head_}) s->setItemLabelFormat(format);
 }
@@ -140,7 +150,8 @@ void EnvelopeView::setMomentum(const QVector3D& h, const std::vector<QVector3D>&
   trail_->dataProxy()->resetArray(toArray(trail));
   std::vector<QVector3D> shaft;
   shaft.reserve(kShaftPoints);
-  for (int i = 0; i < kShaftPoints; ++i) shaft.push_back(h * (static_cast<float>(i) / kShaftPoints));
+  for (int i = 0; i < kShaftPoints; ++i)
+    shaft.push_back(h * (static_cast<float>(i) / kShaftPoints));
   shaft_->dataProxy()->resetArray(toArray(shaft));
   auto* head = new QScatterDataArray;
   QScatterDataItem item(toGraph(h));
@@ -162,7 +173,8 @@ std::size_t EnvelopeView::trailPointCount() const {
 }
 
 std::size_t EnvelopeView::arrowPointCount() const {
-  return static_cast<std::size_t>(shaft_->dataProxy()->itemCount() + head_->dataProxy()->itemCount());
+  return static_cast<std::size_t>(shaft_->dataProxy()->itemCount() +
+                                  head_->dataProxy()->itemCount());
 }
 
 bool EnvelopeView::exportImage(const QString& path, QString* error) {

@@ -3,20 +3,19 @@
 #include <algorithm>
 #include <cmath>
 
-#include <QFontMetrics>
-#include <QPen>
 #include <qwt_plot_canvas.h>
 #include <qwt_plot_grid.h>
 #include <qwt_scale_div.h>
 #include <qwt_scale_widget.h>
+#include <QFontMetrics>
+#include <QPen>
 
 namespace cmg::widgets {
 
 QColor curveColor(int n) {
   // Okabe & Ito (2008): distinguishable with the common colour-vision deficiencies.
-  static const QColor palette[] = {QColor(0, 114, 178),  QColor(213, 94, 0),
-                                   QColor(0, 158, 115),  QColor(204, 121, 167),
-                                   QColor(230, 159, 0),  QColor(86, 180, 233),
+  static const QColor palette[] = {QColor(0, 114, 178),   QColor(213, 94, 0),  QColor(0, 158, 115),
+                                   QColor(204, 121, 167), QColor(230, 159, 0), QColor(86, 180, 233),
                                    QColor(120, 120, 120), QColor(0, 0, 0)};
   return palette[((n % 8) + 8) % 8];
 }
@@ -53,7 +52,9 @@ QString formatTick(double value, double step, double maxAbs) {
   if (maxAbs > 0.0 && (maxAbs < 1e-3 || maxAbs >= 1e5)) {
     const int exponent = static_cast<int>(std::floor(std::log10(maxAbs) / 3.0)) * 3;
     const double scale = std::pow(10.0, exponent);
-    return QStringLiteral("%1e%2").arg(value / scale, 0, 'f', decimalsFor(step / scale)).arg(exponent);
+    return QStringLiteral("%1e%2")
+        .arg(value / scale, 0, 'f', decimalsFor(step / scale))
+        .arg(exponent);
   }
   return QString::number(value, 'f', decimalsFor(step));
 }
@@ -66,7 +67,8 @@ QwtText TickScaleDraw::label(double value) const {
     if (d > 0.0 && (step == 0.0 || d < step)) step = d;
   }
   if (step == 0.0) step = std::abs(scaleDiv().range()) / 4.0;
-  const double maxAbs = std::max(std::abs(scaleDiv().lowerBound()), std::abs(scaleDiv().upperBound()));
+  const double maxAbs =
+      std::max(std::abs(scaleDiv().lowerBound()), std::abs(scaleDiv().upperBound()));
   return QwtText(formatTick(value, step, maxAbs));
 }
 
@@ -77,7 +79,8 @@ bool fitTicks(QwtPlot* plot, QwtPlot::Axis axis) {
   const int length = vertical ? plot->canvas()->height() : plot->canvas()->width();
   const QFontMetrics fm(w->font());
   // Vertical: one label is a line high; horizontal: a label is some 8 characters wide.
-  const double per = vertical ? 2.5 * fm.height() : 1.6 * fm.horizontalAdvance(QStringLiteral("-0.00000"));
+  const double per =
+      vertical ? 2.5 * fm.height() : 1.6 * fm.horizontalAdvance(QStringLiteral("-0.00000"));
   const int wanted = std::clamp(static_cast<int>(length / per), 2, 8);
   if (plot->axisMaxMajor(axis) == wanted) return false;
   plot->setAxisMaxMajor(axis, wanted);

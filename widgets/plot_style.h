@@ -9,10 +9,10 @@
 //   overlap on a short chart.
 // Thread: GUI thread.
 
-#include <QColor>
-#include <QString>
 #include <qwt_plot.h>
 #include <qwt_scale_draw.h>
+#include <QColor>
+#include <QString>
 
 namespace cmg::widgets {
 

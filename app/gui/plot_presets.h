@@ -18,10 +18,10 @@ struct PlotPreset {
   enum class Kind { Strip, Xy };
   QString title;  ///< tab title ("&&" for a literal "&", as QTabWidget wants)
   Kind kind = Kind::Strip;
-  QVector<QStringList> charts;   ///< Strip: one list of signal names per stacked chart
-  QString x, y;                  ///< Xy: the two signals
-  double trail_s = 0.0;          ///< Xy: trail length (0 = everything held)
-  QMap<QString, QString> labels; ///< signal name -> label shown instead ("q4" -> "η = q4")
+  QVector<QStringList> charts;    ///< Strip: one list of signal names per stacked chart
+  QString x, y;                   ///< Xy: the two signals
+  double trail_s = 0.0;           ///< Xy: trail length (0 = everything held)
+  QMap<QString, QString> labels;  ///< signal name -> label shown instead ("q4" -> "η = q4")
 };
 
 /// The rig's tabs, in order, the "Loop timing" tab last (every rig). Empty for an unknown rig.

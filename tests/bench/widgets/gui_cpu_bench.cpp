@@ -11,8 +11,8 @@
 // measuring time per case (default 3 s); CMGLAB_CPU_RIGS a comma list of rigs (default all).
 // Not a Google Benchmark: each figure is one long measurement, not a repeated iteration.
 
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 
 #include <QApplication>
 #include <QDir>
@@ -56,13 +56,17 @@ Cpu measure(double seconds) {
 
 int main(int argc, char** argv) {
   QApplication app(argc, argv);
-  const double seconds =
-      qEnvironmentVariableIsSet("CMGLAB_CPU_SECONDS") ? qEnvironmentVariable("CMGLAB_CPU_SECONDS").toDouble() : 3.0;
+  const double seconds = qEnvironmentVariableIsSet("CMGLAB_CPU_SECONDS")
+                             ? qEnvironmentVariable("CMGLAB_CPU_SECONDS").toDouble()
+                             : 3.0;
   QStringList rigs;
-  if (qEnvironmentVariableIsSet("CMGLAB_CPU_RIGS")) rigs = qEnvironmentVariable("CMGLAB_CPU_RIGS").split(',');
+  if (qEnvironmentVariableIsSet("CMGLAB_CPU_RIGS"))
+    rigs = qEnvironmentVariable("CMGLAB_CPU_RIGS").split(',');
   else
     for (const auto& r : cmg::core::rigNames()) rigs << QString::fromStdString(r);
-  std::printf("| rig | tab | armed: process / GUI thread %% | live: process / GUI thread %% | ended: process / GUI thread %% |\n");
+  std::printf(
+      "| rig | tab | armed: process / GUI thread %% | live: process / GUI thread %% | ended: "
+      "process / GUI thread %% |\n");
   std::printf("|---|---|---|---|---|\n");
   for (const QString& rig : rigs) {
     cmg::app::GuiOptions options;

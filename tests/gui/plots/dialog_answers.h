@@ -17,7 +17,8 @@ namespace plots_test {
 
 /// Calls `act` on the first visible top-level widget `find` accepts (within 10 s); `*seen` is
 /// set when it did.
-inline void whenVisible(std::function<bool(QWidget*)> find, std::function<void(QWidget*)> act, bool* seen) {
+inline void whenVisible(std::function<bool(QWidget*)> find, std::function<void(QWidget*)> act,
+                        bool* seen) {
   auto* poll = new QTimer;
   auto* clock = new QElapsedTimer;
   clock->start();
@@ -40,7 +41,8 @@ inline void whenVisible(std::function<bool(QWidget*)> find, std::function<void(Q
 
 /// The next file dialog: picks the name filter containing `filter`, types `name` into the file
 /// name field and presses Enter. `*filters` gets the filters it offered.
-inline void answerFileDialog(const QString& filter, const QString& name, bool* seen, QStringList* filters = nullptr) {
+inline void answerFileDialog(const QString& filter, const QString& name, bool* seen,
+                             QStringList* filters = nullptr) {
   whenVisible([](QWidget* w) { return qobject_cast<QFileDialog*>(w) != nullptr; },
               [=](QWidget* w) {
                 auto* dialog = qobject_cast<QFileDialog*>(w);
@@ -56,15 +58,16 @@ inline void answerFileDialog(const QString& filter, const QString& name, bool* s
 }
 
 /// The next message box named `objectName`: clicks `button`; `*text` gets its text.
-inline void answerMessageBox(const QString& objectName, QMessageBox::StandardButton button, bool* seen,
-                             QString* text = nullptr) {
-  whenVisible([=](QWidget* w) { return qobject_cast<QMessageBox*>(w) && w->objectName() == objectName; },
-              [=](QWidget* w) {
-                auto* box = qobject_cast<QMessageBox*>(w);
-                if (text) *text = box->text();
-                QTest::mouseClick(box->button(button), Qt::LeftButton);
-              },
-              seen);
+inline void answerMessageBox(const QString& objectName, QMessageBox::StandardButton button,
+                             bool* seen, QString* text = nullptr) {
+  whenVisible(
+      [=](QWidget* w) { return qobject_cast<QMessageBox*>(w) && w->objectName() == objectName; },
+      [=](QWidget* w) {
+        auto* box = qobject_cast<QMessageBox*>(w);
+        if (text) *text = box->text();
+        QTest::mouseClick(box->button(button), Qt::LeftButton);
+      },
+      seen);
 }
 
 }  // namespace plots_test

@@ -5,6 +5,9 @@
 
 #include <cmath>
 
+#include <qwt_scale_div.h>
+#include <qwt_scale_draw.h>
+#include <qwt_scale_widget.h>
 #include <QCheckBox>
 #include <QDir>
 #include <QFile>
@@ -13,9 +16,6 @@
 #include <QTabWidget>
 #include <QTemporaryDir>
 #include <QTest>
-#include <qwt_scale_div.h>
-#include <qwt_scale_draw.h>
-#include <qwt_scale_widget.h>
 
 #include "core/signals/signal_layout.h"
 #include "dialog_answers.h"
@@ -57,7 +57,9 @@ QPushButton* exportButton(widgets::PlotTabs& tabs) {
   return nullptr;
 }
 
-QStringList filesIn(const QTemporaryDir& dir) { return QDir(dir.path()).entryList(QDir::Files); }
+QStringList filesIn(const QTemporaryDir& dir) {
+  return QDir(dir.path()).entryList(QDir::Files);
+}
 
 // A shown PlotTabs with a three-chart tab (q1 / q2, w1 / q4) and an XY tab, on `src`.
 void setUp(widgets::PlotTabs& tabs, Source& src) {
@@ -189,7 +191,8 @@ void PlotWidgetsTest::stackedTabExportsAsOneImage() {
   for (int third = 0; third < 3; ++third) {
     bool found = false;
     for (int y = third * image.height() / 3; y < (third + 1) * image.height() / 3 && !found; y += 2)
-      for (int x = 0; x < image.width() && !found; x += 2) found = QColor(image.pixel(x, y)) == blue;
+      for (int x = 0; x < image.width() && !found; x += 2)
+        found = QColor(image.pixel(x, y)) == blue;
     QVERIFY2(found, qPrintable(QString("no curve in chart %1 of the image").arg(third + 1)));
   }
   seen = false;
@@ -357,7 +360,8 @@ void PlotWidgetsTest::tinyValuesUseEngineeringNotation() {
   QStringList labels;
   for (double t : chart.axisScaleDiv(QwtPlot::yLeft).ticks(QwtScaleDiv::MajorTick))
     labels << chart.axisScaleDraw(QwtPlot::yLeft)->label(t).text();
-  for (const QString& l : labels) QVERIFY2(l == "0" || l.contains("e-6"), qPrintable(labels.join(" ")));
+  for (const QString& l : labels)
+    QVERIFY2(l == "0" || l.contains("e-6"), qPrintable(labels.join(" ")));
   // The envelope panel's numbers: engineering notation too.
   widgets::EnvelopePanel panel;
   panel.setMomentum(QVector3D(3.6e-4f, 0, 0), {}, 0.5, 1.2e-5);
@@ -373,11 +377,13 @@ void PlotWidgetsTest::overlaysGetTheirOwnColoursOnStripAndXyPlots() {
   runA.runTo(12.0);
   runB.runTo(8.0);
   QString error;
-  QVERIFY2(tabs.addOverlay(&runA.buffer, &runA.layout, "20261215T101010Z-ecp750", "ecp750", &error), qPrintable(error));
+  QVERIFY2(tabs.addOverlay(&runA.buffer, &runA.layout, "20261215T101010Z-ecp750", "ecp750", &error),
+           qPrintable(error));
   QVERIFY(tabs.addOverlay(&runB.buffer, &runB.layout, "20261215T111111Z-ecp750", "ecp750", &error));
   QCOMPARE(tabs.overlayCount(), 2);
   widgets::StripChart* top = tabs.stripCharts()[0];
-  QCOMPARE(top->overlayTitles(), (QStringList{"q1 — run 20261215T101010Z-ecp750", "q1 — run 20261215T111111Z-ecp750"}));
+  QCOMPARE(top->overlayTitles(),
+           (QStringList{"q1 — run 20261215T101010Z-ecp750", "q1 — run 20261215T111111Z-ecp750"}));
   widgets::StripChart* middle = tabs.stripCharts()[1];  // q2 and w1: two live, four overlay curves
   QCOMPARE(middle->overlayTitles().size(), 4);
   for (widgets::StripChart* c : {top, middle}) {
@@ -387,7 +393,8 @@ void PlotWidgetsTest::overlaysGetTheirOwnColoursOnStripAndXyPlots() {
   }
   // XY plots too, and tabs added later get the overlays.
   widgets::XyPlot* xy = tabs.xyPlots().first();
-  QCOMPARE(xy->overlayTitles(), (QStringList{"q1 – q2 — run 20261215T101010Z-ecp750", "q1 – q2 — run 20261215T111111Z-ecp750"}));
+  QCOMPARE(xy->overlayTitles(), (QStringList{"q1 – q2 — run 20261215T101010Z-ecp750",
+                                             "q1 – q2 — run 20261215T111111Z-ecp750"}));
   const auto later = tabs.addStripTab("Later", {{"w1"}});
   QCOMPARE(later.first()->overlayTitles().size(), 2);
   tabs.clearOverlays();
@@ -401,7 +408,8 @@ void PlotWidgetsTest::overlayFromAnotherRigIsRefused() {
   setUp(tabs, src);
   other.runTo(3.0);
   QString error;
-  QVERIFY(!tabs.addOverlay(&other.buffer, &other.layout, "20261215T090000Z-gyrobike", "gyrobike", &error));
+  QVERIFY(!tabs.addOverlay(&other.buffer, &other.layout, "20261215T090000Z-gyrobike", "gyrobike",
+                           &error));
   QVERIFY2(error.contains("gyrobike") && error.contains("ecp750"), qPrintable(error));
   QCOMPARE(tabs.overlayCount(), 0);
   QVERIFY(tabs.stripCharts().first()->overlayTitles().isEmpty());
@@ -463,7 +471,8 @@ void PlotWidgetsTest::envelopeShowsArrowLegendAndDistance() {
   QCOMPARE(panel.view()->axisText(3.6e-4), QString("360"));
   // The colour legend names the three classes in the view's colours.
   const QString legend = panel.legendText();
-  for (auto c : {widgets::SurfaceClass::External, widgets::SurfaceClass::Elliptic, widgets::SurfaceClass::Hyperbolic})
+  for (auto c : {widgets::SurfaceClass::External, widgets::SurfaceClass::Elliptic,
+                 widgets::SurfaceClass::Hyperbolic})
     QVERIFY(legend.contains(widgets::surfaceColor(c).name()));
   QVERIFY(legend.contains("external envelope"));
   QVERIFY(legend.contains("elliptic"));
@@ -472,14 +481,16 @@ void PlotWidgetsTest::envelopeShowsArrowLegendAndDistance() {
   const QStringList lines = panel.numbersText().split('\n');
   bool beside = false;
   for (const QString& l : lines)
-    beside = beside || (l.contains("singularity measure m = 0.42") && l.contains("nearest singular surface d = 31e-6"));
+    beside = beside || (l.contains("singularity measure m = 0.42") &&
+                        l.contains("nearest singular surface d = 31e-6"));
   QVERIFY2(beside, qPrintable(panel.numbersText()));
   // Nothing new: the 3D view gets no update.
   const int updates = panel.momentumUpdates();
   for (int i = 0; i < 10; ++i) panel.setMomentum(h, trail, 0.42, 3.1e-5);
   QCOMPARE(panel.momentumUpdates(), updates);
   QTest::qWait(300);
-  const QString dir = qEnvironmentVariable("CMGLAB_SCREENSHOT_DIR", QDir::tempPath() + "/cmglab-screenshots");
+  const QString dir =
+      qEnvironmentVariable("CMGLAB_SCREENSHOT_DIR", QDir::tempPath() + "/cmglab-screenshots");
   QDir().mkpath(dir);
   QVERIFY(panel.exportImage(dir + "/envelope-view-only.png"));
 }

@@ -6,6 +6,9 @@
 
 #include <cmath>
 
+#include <qwt_legend.h>
+#include <qwt_scale_div.h>
+#include <qwt_scale_widget.h>
 #include <QApplication>
 #include <QDir>
 #include <QFile>
@@ -15,9 +18,6 @@
 #include <QTabWidget>
 #include <QTemporaryDir>
 #include <QTest>
-#include <qwt_legend.h>
-#include <qwt_scale_div.h>
-#include <qwt_scale_widget.h>
 
 #include "app/gui/main_window.h"
 #include "app/gui/plot_presets.h"
@@ -36,7 +36,8 @@ using namespace cmg;
 namespace {
 
 QString artifacts() {
-  const QString dir = qEnvironmentVariable("CMGLAB_SCREENSHOT_DIR", QDir::tempPath() + "/cmglab-screenshots");
+  const QString dir =
+      qEnvironmentVariable("CMGLAB_SCREENSHOT_DIR", QDir::tempPath() + "/cmglab-screenshots");
   QDir().mkpath(dir);
   return dir;
 }
@@ -119,21 +120,25 @@ void PlotWindowTest::everyPresetChartShowsSignalsThatExist() {
     const core::SignalLayout& layout = w_->run()->layout();
     // Every signal of every preset chart is in the rig's frame layout.
     for (const app::PlotPreset& p : presets) {
-      QStringList names = p.kind == app::PlotPreset::Kind::Xy ? QStringList{p.x, p.y} : QStringList{};
+      QStringList names =
+          p.kind == app::PlotPreset::Kind::Xy ? QStringList{p.x, p.y} : QStringList{};
       for (const QStringList& chart : p.charts) {
         QVERIFY2(!chart.isEmpty(), qPrintable(rig + ": an empty chart in " + p.title));
         names += chart;
       }
       for (const QString& n : names)
         QVERIFY2(layout.find(n.toStdString()).has_value(),
-                 qPrintable(QString("%1: tab '%2' asks for '%3', which the rig does not have").arg(rig, p.title, n)));
+                 qPrintable(QString("%1: tab '%2' asks for '%3', which the rig does not have")
+                                .arg(rig, p.title, n)));
     }
     runFor(*w_, 2.0);
     // And the built tabs show them, with data: every chart of every tab.
     widgets::PlotTabs* tabs = w_->plots();
     const widgets::TelemetryBuffer* buffer = w_->run()->buffer();
-    QVERIFY2(buffer && buffer->size() > 100,
-             qPrintable(QString("%1: %2 frames, state %3").arg(rig).arg(buffer ? buffer->size() : 0).arg(w_->run()->stateName())));
+    QVERIFY2(buffer && buffer->size() > 100, qPrintable(QString("%1: %2 frames, state %3")
+                                                            .arg(rig)
+                                                            .arg(buffer ? buffer->size() : 0)
+                                                            .arg(w_->run()->stateName())));
     for (int i = 0; i < tabs->tabs()->count(); ++i) {
       tabs->tabs()->setCurrentIndex(i);
       tabs->refresh();
@@ -159,7 +164,8 @@ void PlotWindowTest::everyPresetChartShowsSignalsThatExist() {
         }
         QVERIFY2(visible, qPrintable(where + ": " + c->signalNames().join(", ") + " are all zero"));
       }
-      if (auto* xy = qobject_cast<widgets::XyPlot*>(page)) QVERIFY2(xy->trailPoints() > 10, qPrintable(where));
+      if (auto* xy = qobject_cast<widgets::XyPlot*>(page))
+        QVERIFY2(xy->trailPoints() > 10, qPrintable(where));
     }
   }
 }
@@ -185,23 +191,29 @@ void PlotWindowTest::axesAreReadableAt1366x768() {
         const QwtText title = axis->title();
         const QFontMetrics fm(title.usedFont(axis->font()));
         QVERIFY2(fm.horizontalAdvance(title.text()) <= axis->height(),
-                 qPrintable(where + QString(": y title '%1' (%2 px) is longer than the axis (%3 px; chart %4 px)")
-                                        .arg(title.text())
-                                        .arg(fm.horizontalAdvance(title.text()))
-                                        .arg(axis->height())
-                                        .arg(c->height())));
-        QVERIFY2(!title.text().contains(QChar(0x2026)), qPrintable(where + ": y title cut: " + title.text()));
+                 qPrintable(
+                     where +
+                     QString(": y title '%1' (%2 px) is longer than the axis (%3 px; chart %4 px)")
+                         .arg(title.text())
+                         .arg(fm.horizontalAdvance(title.text()))
+                         .arg(axis->height())
+                         .arg(c->height())));
+        QVERIFY2(!title.text().contains(QChar(0x2026)),
+                 qPrintable(where + ": y title cut: " + title.text()));
         // Major tick labels at least a text line apart: they never overlap.
         const QList<double> ticks = c->axisScaleDiv(QwtPlot::yLeft).ticks(QwtScaleDiv::MajorTick);
         const QFontMetrics tickFm(axis->font());
         for (int k = 1; k < ticks.size(); ++k) {
-          const double gap = std::abs(c->transform(QwtPlot::yLeft, ticks[k]) - c->transform(QwtPlot::yLeft, ticks[k - 1]));
-          QVERIFY2(gap >= tickFm.height(), qPrintable(where + QString(": ticks %1 px apart").arg(gap)));
+          const double gap = std::abs(c->transform(QwtPlot::yLeft, ticks[k]) -
+                                      c->transform(QwtPlot::yLeft, ticks[k - 1]));
+          QVERIFY2(gap >= tickFm.height(),
+                   qPrintable(where + QString(": ticks %1 px apart").arg(gap)));
         }
         lefts << c->canvas()->mapTo(tabs->tabs()->widget(i), QPoint(0, 0)).x();
       }
       // Stacked time axes line up: the same left edge for every canvas of the tab.
-      if (charts.size() > 1) QVERIFY2(lefts.size() == 1, qPrintable(where + ": canvases start at different x"));
+      if (charts.size() > 1)
+        QVERIFY2(lefts.size() == 1, qPrintable(where + ": canvases start at different x"));
     }
   }
   w_->resize(1920, 1080);
@@ -216,8 +228,10 @@ void PlotWindowTest::tabTitlesRenderTheirSymbols() {
       const QString text = bar->tabText(i);
       for (const QChar ch : text) {
         // A combining mark (φ̇) is drawn detached or not at all by the tab bar's fonts.
-        QVERIFY2(ch.category() != QChar::Mark_NonSpacing, qPrintable("combining mark in tab " + text));
-        QVERIFY2(fm.inFont(ch), qPrintable(QString("tab '%1': '%2' not in the tab font").arg(text, ch)));
+        QVERIFY2(ch.category() != QChar::Mark_NonSpacing,
+                 qPrintable("combining mark in tab " + text));
+        QVERIFY2(fm.inFont(ch),
+                 qPrintable(QString("tab '%1': '%2' not in the tab font").arg(text, ch)));
       }
     }
   }
@@ -265,7 +279,8 @@ void PlotWindowTest::plotCsvAndRunCsvShareOneHeader() {
   QCOMPARE(plot.first(), QString("t"));
   QCOMPARE(run.first(), plot.first());
   QCOMPARE(plot.mid(1), (QStringList{"w1", "w2", "w4", "T1", "T2"}));
-  for (const QString& column : plot) QVERIFY2(run.contains(column), qPrintable(column + " is not a run CSV column"));
+  for (const QString& column : plot)
+    QVERIFY2(run.contains(column), qPrintable(column + " is not a run CSV column"));
   // The same value in both files for the same t: one convention, one precision.
   QFile p(out.filePath("plot.csv")), q(out.filePath("run.csv"));
   QVERIFY(p.open(QIODevice::ReadOnly) && q.open(QIODevice::ReadOnly));
@@ -348,7 +363,7 @@ void PlotWindowTest::screenshotsOfThePlotTabs() {
   QCOMPARE(run->start(), QString());
   QTRY_VERIFY_WITH_TIMEOUT(run->runTime() > 4.0 || run->runEnded(), 60000);
   tabs->tabs()->setCurrentIndex(tabIndex(tabs, app::kEnvelopeTab));
-  QTRY_VERIFY2_WITH_TIMEOUT(w_->envelopePanel()->numbersText().startsWith("H ="), 
+  QTRY_VERIFY2_WITH_TIMEOUT(w_->envelopePanel()->numbersText().startsWith("H ="),
                             qPrintable(w_->envelopePanel()->numbersText()), 5000);
   shoot(app::kEnvelopeTab, "picosat-envelope.png");
   shoot("Momentum && singularity", "picosat-momentum.png");
