@@ -382,7 +382,13 @@ TEST_P(DeviceConformance, OutageTripsTheFirmwareWatchdogStopsTheMotorsAndFaultsT
   DeviceProgram device(c, {"--outage-every", "3", "--outage-for", "1.5", "--watchdog", "500"},
                        tagOf(c, "outage"));
   ASSERT_FALSE(device.url.empty()) << device.stdoutText << slurp(device.log);
-  const auto r = runCmglab(c, device.hostUrl(), tagOf(c, "outage"), {"--duration", "8"});
+  // The host's link watchdog (1.2 s) is longer than the firmware's (0.5 s): the device must trip
+  // inside the outage before the host gives up on the link and disconnects (a disconnect zeroes
+  // the motors without a trip).
+  std::string url = device.hostUrl();
+  const auto w = url.find("watchdog_ms=300");
+  if (w != std::string::npos) url.replace(w, 15, "watchdog_ms=1200");
+  const auto r = runCmglab(c, url, tagOf(c, "outage"), {"--duration", "8"});
   const Json counters = device.finish();
   EXPECT_EQ(r.exitCode, 1) << r.output;
   EXPECT_EQ(r.summary.value("status", ""), "aborted") << r.summary.dump(1);

@@ -314,7 +314,12 @@ void MainWindowTest::tcpDeviceLostMidRunEndsInSafeState() {
   QVERIFY2(run->faultText().contains("link", Qt::CaseInsensitive), qPrintable(run->faultText()));
   QVERIFY(w_->stopPanel()->faultText().contains("FAULT LATCHED"));
   QVERIFY(w_->eventLog()->contains("link"));
-  QVERIFY(ticks > 5);
+  // And it goes on doing so once the run has faulted (a blocked GUI thread would freeze here):
+  // the loss itself can be over within a few heartbeats, since a killed emulator closes its
+  // socket and the device failsafe is 100 ms.
+  const int ticksAtFault = ticks;
+  QTest::qWait(400);
+  QVERIFY2(ticks - ticksAtFault > 5, qPrintable(QString::number(ticks - ticksAtFault)));
   QVERIFY(!w_->sequencePanel()->startButton()->isEnabled() || run->runEnded());
   screenshot(w_.get(), "ecp750-link-lost.png");
   // Back to the twin: the window recovers without a restart.

@@ -43,11 +43,13 @@ constexpr double kRestWheelFraction = 0.05;
 GyrobikeRig::GyrobikeRig() {
   layout_.sensors = {
       {"phi", "rad", "roll angle of the body about the ground line (IMU)"},
-      // Physical ranges (physical_ranges.h): phi, alpha, alpha_dot from their software limits;
-      // the roll rate at a MEMS gyro's 2000 deg/s full scale, the wheel at twice the widest
-      // plant.wheel_speed_rpm (10000 rpm).
+      // Physical ranges (physical_ranges.h): phi and alpha_dot from their software limits;
+      // alpha at twice the widest limits.gimbal_angle (1.57 rad: that limit now watches the
+      // filtered alpha_est, so the raw encoder angle needs its own); the roll rate at a MEMS
+      // gyro's 2000 deg/s full scale, the wheel at twice the widest plant.wheel_speed_rpm
+      // (10000 rpm).
       {"phi_dot", "rad/s", "roll rate (IMU gyro)", 35.0},
-      {"alpha", "rad", "gimbal (cage) angle from the gimbal encoder"},
+      {"alpha", "rad", "gimbal (cage) angle from the gimbal encoder", 3.14},
       {"alpha_dot", "rad/s", "gimbal rate from the servo tachometer (gearbox output side)"},
       {"Omega", "rad/s", "wheel speed relative to the cage (wheel motor)", 2100.0},
   };
