@@ -26,7 +26,9 @@ struct Result {
 // Runs the binary through /bin/sh with the output captured; the child's peak RSS comes from
 // wait4's rusage, so it is the binary's own (not a sum over earlier children).
 Result run(const std::string& args, const std::string& envPrefix = "") {
-  const std::string out = ::testing::TempDir() + "hardening-output.txt";
+  // Per process: ctest runs the tests of this binary side by side.
+  const std::string out =
+      ::testing::TempDir() + "hardening-output-" + std::to_string(::getpid()) + ".txt";
   const std::string cmd =
       envPrefix + "exec " + std::string(CMGLAB_BINARY) + " " + args + " > " + out + " 2>&1";
   Result r;

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include "core/common/resource_paths.h"
 #include "core/ident/integrating_fit.h"
 #include "core/ident/step_data.h"
@@ -25,8 +27,11 @@ std::vector<IntegratingFit> identifyAll(const std::vector<std::string>& sets) {
   o.sequenceFile = presetDir("picosat") + "/gimbal-step-test.json";
   o.sets = sets;
   o.sets.push_back("plant.gimbal_model=motor");
-  o.recordCsv = ::testing::TempDir() + "/step_direction.csv";
-  o.runsDir = ::testing::TempDir() + "/step_direction_runs";
+  // One file per process: ctest runs this binary's tests side by side, each in its own process,
+  // and a shared name let one test read the other's half-written CSV.
+  const std::string tag = std::to_string(::getpid());
+  o.recordCsv = ::testing::TempDir() + "/step_direction-" + tag + ".csv";
+  o.runsDir = ::testing::TempDir() + "/step_direction_runs-" + tag;
   const RunOutcome out = runHeadless(o);
   EXPECT_EQ(out.exitCode, 0) << out.summary["checks"].dump(1);
   std::vector<IntegratingFit> fits;
