@@ -51,18 +51,23 @@ if(CMGLAB_BUILD_GUI)
   add_subdirectory(widgets)
 endif()
 add_subdirectory(app)
+# The Python module cmglab (python/, docs/python.md). AUTO: built when python3-pybind11,
+# python3-dev and python3-numpy are found; ON: their absence is an error (CI, scripts/test.sh);
+# OFF: not built. Before the install rules (the package recommends python3-numpy when it ships
+# the module) and the tests (the packaging test imports the installed module).
+set(CMGLAB_BUILD_PYTHON AUTO CACHE STRING
+    "Build the Python module cmglab (python/; needs python3-pybind11, python3-dev): AUTO|ON|OFF")
+set_property(CACHE CMGLAB_BUILD_PYTHON PROPERTY STRINGS AUTO ON OFF)
+if(CMGLAB_BUILD_TESTS)
+  enable_testing()  # before python/, which registers its pytest tests with ctest
+endif()
+if(CMGLAB_BUILD_PYTHON AND NOT "python" IN_LIST CMGLAB_SKIP)
+  add_subdirectory(python)
+endif()
 # install() rules, desktop integration, man pages and the Debian package (CPack).
 include(cmake/CmglabInstall.cmake)
 
 if(CMGLAB_BUILD_TESTS)
-  enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
-endif()
-
-# After enable_testing(): python/ registers its pytest tests with ctest.
-# Off until its link works: the module links the non-PIC static libraries of core/ (issue 16).
-option(CMGLAB_BUILD_PYTHON "Build the Python module cmglab (python/; needs python3-pybind11)" OFF)
-if(CMGLAB_BUILD_PYTHON AND NOT "python" IN_LIST CMGLAB_SKIP)
-  add_subdirectory(python)
 endif()

@@ -191,6 +191,11 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # icon theme need is libqt5svg5's, which the GUI also links. groupadd (passwd) makes the group.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "passwd")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libgl1-mesa-dri")
+# The Python module (python/) imports numpy and is built for this python3's ABI.
+if(TARGET cmglab_python)
+  string(APPEND CPACK_DEBIAN_PACKAGE_RECOMMENDS
+         ", python3 (>= ${CMGLAB_PYTHON_VERSION}), python3 (<< ${CMGLAB_PYTHON_NEXT}), python3-numpy")
+endif()
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
     ${CMGLAB_PACKAGING_DIR}/debian/postinst ${CMGLAB_PACKAGING_DIR}/debian/conffiles)
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)

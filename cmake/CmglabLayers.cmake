@@ -26,6 +26,15 @@ function(cmglab_layer target)
   # consumer (devices, widgets, app, tests: above core) sees the source root, as before the
   # split, so that their command lines and ccache entries do not change with the layering.
   set_property(TARGET ${target} PROPERTY CMGLAB_LAYER ON)
+  # Position-independent code (-fPIC instead of the toolchain's default -fPIE): the Python module
+  # (python/) links these static libraries into a shared object. -fno-semantic-interposition
+  # keeps what -fPIE allowed: calls to a function of the same library bind to it and may be
+  # inlined (no interposition through the PLT), so the executables' code does not get slower
+  # (docs/PERFORMANCE.md, "Position-independent core"). The module is linked -Bsymbolic to match.
+  set_property(TARGET ${target} PROPERTY POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(${target} PRIVATE
+    $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-fno-semantic-interposition>
+    $<$<COMPILE_LANG_AND_ID:C,GNU,Clang>:-fno-semantic-interposition>)
   target_include_directories(${target} PRIVATE ${root})
   target_include_directories(${target} INTERFACE
     "$<IF:$<BOOL:$<TARGET_PROPERTY:CMGLAB_LAYER>>,${root},${PROJECT_SOURCE_DIR}>")

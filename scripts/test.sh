@@ -63,7 +63,7 @@ stage_deps() { "$here/scripts/install-deps.sh" --test; }
 # Tests and benchmarks on (scripts/run.sh configures a fresh tree without them); warnings are
 # errors in CI.
 stage_build() {
-  "$here/scripts/build.sh" -DCMGLAB_BUILD_TESTS=ON -DCMGLAB_BUILD_BENCH=ON -DCMGLAB_WERROR=ON
+  "$here/scripts/build.sh" -DCMGLAB_BUILD_TESTS=ON -DCMGLAB_BUILD_BENCH=ON -DCMGLAB_WERROR=ON -DCMGLAB_BUILD_PYTHON=ON
 }
 stage_test() { in_xvfb ctest --test-dir "$build" --output-on-failure -j "$jobs" --timeout 600; }
 stage_asan() { "$here/scripts/sanitize.sh" asan; }

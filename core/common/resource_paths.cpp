@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <mutex>
 
 #include <unistd.h>
 
@@ -13,6 +14,15 @@ namespace fs = std::filesystem;
 
 namespace cmg::core {
 namespace {
+
+// setLibraryDir(): set at import, read by every resourceDir() (any thread; never on a tick).
+std::mutex libraryDirMutex;
+std::string libraryDirValue;
+
+fs::path libraryDir() {
+  const std::lock_guard<std::mutex> lock(libraryDirMutex);
+  return libraryDirValue;
+}
 
 fs::path executableDir() {
   std::error_code ec;
@@ -51,11 +61,20 @@ std::vector<std::string> jsonFilesIn(const fs::path& dir) {
 
 }  // namespace
 
+void setLibraryDir(const std::string& dir) {
+  const std::lock_guard<std::mutex> lock(libraryDirMutex);
+  libraryDirValue = dir;
+}
+
 std::string resourceDir() {
   std::vector<fs::path> candidates;
   if (const char* env = std::getenv("CMGLAB_RESOURCES"); env && *env) candidates.emplace_back(env);
-  const fs::path exeDir = executableDir();
-  if (!exeDir.empty()) {
+  const fs::path libDir = libraryDir();
+  // A library inside another program: the program's own directory says nothing about cmglab.
+  const fs::path exeDir = libDir.empty() ? executableDir() : libDir;
+  if (!libDir.empty()) {
+    candidates.push_back(libDir / ".." / ".." / ".." / "share" / "cmglab" / "resources");
+  } else if (!exeDir.empty()) {
     candidates.push_back(exeDir / ".." / "share" / "cmglab" / "resources");
     candidates.push_back(exeDir / ".." / "resources");
   }

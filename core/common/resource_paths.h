@@ -20,6 +20,13 @@ namespace cmg::core {
 
 /// The resources directory (without trailing slash). Throws InputError if none exists.
 std::string resourceDir();
+/// For cmglab code loaded into another program (the Python module `cmglab` inside python3): the
+/// directory of that shared library takes the executable's place in the search above — so
+/// /usr/bin/python3 does not find an installed /usr/share/cmglab for a module of a build tree.
+/// Candidates then: $CMGLAB_RESOURCES, <dir>/../../../share/cmglab/resources (a module installed
+/// in <prefix>/lib/python3/dist-packages), and the source tree's resources/ when <dir> is inside
+/// the build tree. Call once when the library is loaded (before any run); empty: the executable.
+void setLibraryDir(const std::string& dir);
 /// resources/rigs/<rig>.json
 std::string rigFilePath(const std::string& rig);
 /// resources/sequences/<rig>/ (may not exist)

@@ -18,8 +18,13 @@ set(gui OFF)
 if(CMGLAB_BUILD_GUI AND TARGET cmg_gui)
   set(gui ON)
 endif()
+# The Python module (python/): the package must ship it, and it must import from the root.
+set(python OFF)
+if(TARGET cmglab_python)
+  set(python ON)
+endif()
 add_test(NAME packaging_deb_installs_into_a_scratch_root_and_runs_an_installed_preset
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deb_package_test.sh ${CMAKE_BINARY_DIR}
-          ${PROJECT_VERSION} ${gui})
+          ${PROJECT_VERSION} ${gui} ${python})
 set_tests_properties(packaging_deb_installs_into_a_scratch_root_and_runs_an_installed_preset
   PROPERTIES LABELS packaging TIMEOUT 900 RUN_SERIAL ON)

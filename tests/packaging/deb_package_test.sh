@@ -1,15 +1,18 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# deb_package_test.sh BUILD_DIR VERSION GUI(ON|OFF)
+# deb_package_test.sh BUILD_DIR VERSION GUI(ON|OFF) [PYTHON(ON|OFF)]
 # Builds the Debian package with CPack, checks its control fields (Depends from shlibdeps,
 # section, maintainer, conffiles), extracts it into a scratch root outside the build tree and
 # runs the installed `cmglab run --rig ecp750 --sequence <installed preset>` from there — the
 # binary must find the installed resources (its --version says which), not the source tree. Then
-# `man -l` of the installed pages, `desktop-file-validate` and `appstreamcli validate`.
+# `man -l` of the installed pages, `desktop-file-validate` and `appstreamcli validate`. With
+# PYTHON=ON the installed module is imported from the scratch root (PYTHONPATH) and runs the
+# installed preset, finding the installed resources beside itself.
 set -euo pipefail
 build="$1"
 version="$2"
 gui="$3"
+python="${4:-OFF}"
 work="$(mktemp -d /tmp/cmglab-deb-test.XXXXXX)"
 trap 'rm -rf "$work"' EXIT
 fail() {
@@ -62,6 +65,12 @@ files=(usr/bin/cmglab usr/bin/cmglab-rig
        usr/share/man/man1/cmglab.1.gz usr/share/man/man1/cmglab-rig.1.gz
        usr/share/doc/cmglab/copyright usr/share/doc/cmglab/third-party.md
        etc/security/limits.d/95-cmglab.conf)
+if [ "$python" = ON ]; then
+  modules=("$root"/usr/lib/python3/dist-packages/cmglab.cpython-*.so)
+  [ ${#modules[@]} -eq 1 ] || fail "expected one usr/lib/python3/dist-packages/cmglab.cpython-*.so"
+  grep -Eq "(^|, )python3-numpy(,|$)" <<<"$(field Recommends)" ||
+    fail "Recommends lacks python3-numpy: $(field Recommends)"
+fi
 if [ "$gui" = ON ]; then
   files+=(usr/share/applications/org.cmglab.cmglab.desktop
           usr/share/metainfo/org.cmglab.cmglab.metainfo.xml
@@ -122,6 +131,27 @@ PY
   { cat "$work/by-name.log" >&2; fail "cmglab run --sequence recovery (a preset by name)"; }
 python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); assert s["status"]=="completed", s["status"]' \
   "$work/by-name.json" || fail "the preset run by name did not complete"
+
+if [ "$python" = ON ]; then
+  step "the installed Python module, imported from the scratch root"
+  # From a directory outside the build tree, with only the scratch root on PYTHONPATH: the module
+  # must find the resources installed beside it, not the checkout's nor /usr/share's.
+  (cd "$work" && "${run_env[@]}" PYTHONPATH="$root/usr/lib/python3/dist-packages" /usr/bin/python3 - \
+    "$preset" "$resources" "$root" >"$work/python.log" 2>&1 <<'PY') ||
+import os, sys
+import cmglab
+preset, resources, root = sys.argv[1:]
+assert cmglab.__file__.startswith(root + "/usr/lib/python3/dist-packages/"), cmglab.__file__
+assert cmglab.resource_dir() == resources, (cmglab.resource_dir(), resources)
+r = cmglab.run("ecp750", sequence=preset)
+print(r.status)
+assert r.status == "completed", r.summary["status"]
+assert len(r.signals["t"]) == r.summary["ticks"], (len(r.signals["t"]), r.summary["ticks"])
+assert cmglab.run("gyrobike", sequence="recovery").status == "completed"
+PY
+    { cat "$work/python.log" >&2; fail "import cmglab from the scratch root"; }
+  grep -qx completed "$work/python.log" || fail "the installed module's run: $(cat "$work/python.log")"
+fi
 
 step "man -l of the installed pages"
 for page in cmglab cmglab-rig; do
