@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/sanitizer.h"
+
 namespace cmg::core {
 namespace {
 
@@ -33,7 +35,7 @@ TEST(runtime_Mailbox, LatestValueAndFreshness) {
 
 TEST(runtime_Mailbox, ConcurrentWriterNeverTearsAndNeverGoesBack) {
   Mailbox<Snapshot> m;
-  constexpr std::uint64_t kWrites = 1'000'000;
+  constexpr std::uint64_t kWrites = test::stressCount(1'000'000, 10);
   std::atomic<bool> stop{false};
   std::atomic<bool> bad{false};
   std::thread reader([&] {

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "core/runtime/frame_queue.h"
+#include "tests/support/sanitizer.h"
 
 namespace cmg::core {
 namespace {
@@ -63,7 +64,8 @@ struct Wide {
 };
 
 TEST(runtime_SpscQueue, StressTwoThreadsEveryElementOnceInOrderUntorn) {
-  constexpr std::uint64_t kCount = 2'000'000;
+  // 2e6 elements; a tenth under a sanitizer (tests/support/sanitizer.h).
+  constexpr std::uint64_t kCount = test::stressCount(2'000'000, 10);
   SpscQueue<Wide> q(64);  // small ring: many full/empty transitions
   std::atomic<std::uint64_t> received{0};
   std::atomic<bool> bad{false};
@@ -71,7 +73,10 @@ TEST(runtime_SpscQueue, StressTwoThreadsEveryElementOnceInOrderUntorn) {
     std::uint64_t expect = 0;
     Wide w;
     while (expect < kCount) {
-      if (!q.tryPop(w)) continue;
+      if (!q.tryPop(w)) {
+        test::spinPause();
+        continue;
+      }
       bool ok = w.seq == expect;
       for (auto c : w.copy) ok = ok && c == w.seq;
       if (!ok) bad.store(true);
@@ -88,6 +93,7 @@ TEST(runtime_SpscQueue, StressTwoThreadsEveryElementOnceInOrderUntorn) {
       ++i;
     } else {
       ++fullHits;
+      test::spinPause();
     }
   }
   checker.join();
@@ -122,14 +128,17 @@ TEST(runtime_FrameQueue, FullEmptyAndWidth) {
 }
 
 TEST(runtime_FrameQueue, StressFramesArriveInOrderUntorn) {
-  constexpr std::uint64_t kFrames = 300'000;
+  constexpr std::uint64_t kFrames = test::stressCount(300'000, 10);
   FrameQueue q(64, 32);
   std::atomic<bool> bad{false};
   std::thread checker([&] {
     std::uint64_t expect = 0;
     while (expect < kFrames) {
       const double* f = q.front();
-      if (!f) continue;
+      if (!f) {
+        test::spinPause();
+        continue;
+      }
       bool ok = f[0] == static_cast<double>(expect);
       for (std::size_t k = 1; k < q.width(); ++k) ok = ok && f[k] == f[0] + static_cast<double>(k);
       if (!ok) bad.store(true);
@@ -139,7 +148,10 @@ TEST(runtime_FrameQueue, StressFramesArriveInOrderUntorn) {
   });
   for (std::uint64_t i = 0; i < kFrames;) {
     double* s = q.beginPush();
-    if (!s) continue;
+    if (!s) {
+      test::spinPause();
+      continue;
+    }
     for (std::size_t k = 0; k < q.width(); ++k) s[k] = static_cast<double>(i + k);
     q.commitPush();
     ++i;
