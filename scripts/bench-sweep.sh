@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# Benchmark of issue 16: N gyrobike recovery cases (default 1000; hardware imperfections on, case
-# i with plant.noise_seed = 1 + i) three ways on the same machine, side by side:
+# Benchmark of issue 16: N gyrobike recovery cases (default 1000; the LQR with the hardware
+# imperfections on, as resources/sweeps/gyrobike-lqr-backlash.json; case i with plant.noise_seed
+# = 1 + i, what `--seeds N` gives) three ways on the same machine, side by side:
 #   1. a shell loop of `cmglab run` (one process per case, what users did before `cmglab sweep`)
 #   2. `cmglab sweep --jobs 1`
 #   3. `cmglab sweep --jobs 2`
@@ -32,7 +33,8 @@ measure() {  # name command...: prints "name wall cpu load-before load-after"
 loop() {
   local pass=0
   for ((i = 0; i < n; i++)); do
-    if "$cmglab" run --rig gyrobike --sequence "$seq" --set plant.imperfections=true \
+    if "$cmglab" run --rig gyrobike --sequence "$seq" --set controller.mode=lqr \
+         --set plant.imperfections=true \
          --set plant.noise_seed=$((1 + i)) >/dev/null 2>&1; then
       pass=$((pass + 1))
     fi
@@ -40,7 +42,8 @@ loop() {
   echo "$pass" >"$work/loop.pass"
 }
 sweep() {  # jobs
-  "$cmglab" sweep --rig gyrobike --sequence "$seq" --set plant.imperfections=true --seeds "$n" \
+  "$cmglab" sweep --rig gyrobike --sequence "$seq" --set controller.mode=lqr \
+    --set plant.imperfections=true --seeds "$n" \
     --jobs "$1" --quiet --out "$work/sweep-$1" || true
 }
 

@@ -13,13 +13,13 @@
 #include <thread>
 #include <vector>
 
-#include "tests/integration/perf/child_process.h"
+#include "tests/support/child_process.h"
 
 namespace {
 
-using cmg::perftest::slurp;
-using cmg::perftest::spawn;
-using cmg::perftest::tempPath;
+using cmg::test::slurp;
+using cmg::test::spawn;
+using cmg::test::tempPath;
 
 std::string exeOf(pid_t pid) {
   char buf[4096];
@@ -39,9 +39,9 @@ void expectGuiStarts(const std::vector<std::string>& args) {
   ASSERT_NE(std::getenv("DISPLAY"), nullptr) << "run under xvfb-run";
   std::vector<std::string> argv = {CMGLAB_BINARY};
   argv.insert(argv.end(), args.begin(), args.end());
-  const std::string out = tempPath("gui-out"), err = tempPath("gui-err"),
-                    runs = tempPath("gui-runs");
-  const pid_t pid = spawn(argv, {"XDG_DATA_HOME=" + runs, "XDG_CONFIG_HOME=" + runs}, out, err);
+  const std::string err = tempPath("gui-log"), runs = tempPath("gui-runs");
+  const pid_t pid =
+      spawn(argv, err, false, -1, {"XDG_DATA_HOME=" + runs, "XDG_CONFIG_HOME=" + runs}).pid;
   ASSERT_GT(pid, 0);
   bool exec = false, qt = false;
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
@@ -59,7 +59,6 @@ void expectGuiStarts(const std::vector<std::string>& args) {
   ::kill(pid, SIGTERM);
   int raw = 0;
   ::waitpid(pid, &raw, 0);
-  std::remove(out.c_str());
   std::remove(err.c_str());
 }
 

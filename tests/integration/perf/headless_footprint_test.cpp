@@ -15,12 +15,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tests/integration/perf/child_process.h"
+#include "tests/support/child_process.h"
 
 namespace {
 
-using cmg::perftest::runChild;
-using cmg::perftest::tempPath;
+using cmg::test::runChild;
+using cmg::test::tempPath;
 
 TEST(RunSetUp, AZeroLengthRunStaysWithinAFewMegabytesOfTheVersionCommand) {
   // Best of three against allocator noise; the former queues alone were 8 MB (summary), and

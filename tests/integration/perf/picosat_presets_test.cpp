@@ -17,12 +17,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tests/integration/perf/child_process.h"
+#include "tests/support/child_process.h"
 
 namespace {
 
-using cmg::perftest::runChild;
-using cmg::perftest::tempPath;
+using cmg::test::runChild;
+using cmg::test::tempPath;
 
 const nlohmann::json& reference() {
   static const nlohmann::json j = [] {

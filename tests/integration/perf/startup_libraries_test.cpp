@@ -14,13 +14,13 @@
 #include <string>
 #include <vector>
 
-#include "tests/integration/perf/child_process.h"
+#include "tests/support/child_process.h"
 
 namespace {
 
-using cmg::perftest::runChild;
-using cmg::perftest::slurp;
-using cmg::perftest::tempPath;
+using cmg::test::runChild;
+using cmg::test::slurp;
+using cmg::test::tempPath;
 
 struct Loaded {
   int status = -1;
