@@ -4,6 +4,7 @@
 // for the dialog while the code under test blocks in exec(), then types / clicks into it.
 
 #include <functional>
+#include <memory>
 
 #include <QAbstractButton>
 #include <QApplication>
@@ -20,8 +21,10 @@ namespace plots_test {
 /// set when it did.
 inline void whenVisible(std::function<bool(QWidget*)> find, std::function<void(QWidget*)> act,
                         bool* seen) {
-  auto* poll = new QTimer;
-  auto* clock = new QElapsedTimer;
+  // Owned by the application, so a poll still running when the test ends (the widget never
+  // showed) is deleted with it rather than leaked.
+  auto* poll = new QTimer(qApp);
+  auto clock = std::make_shared<QElapsedTimer>();
   clock->start();
   QObject::connect(poll, &QTimer::timeout, [=] {
     for (QWidget* w : QApplication::topLevelWidgets()) {
@@ -34,7 +37,6 @@ inline void whenVisible(std::function<bool(QWidget*)> find, std::function<void(Q
     if (*seen || clock->elapsed() > 10000) {
       poll->stop();
       poll->deleteLater();
-      delete clock;
     }
   });
   poll->start(50);

@@ -15,6 +15,8 @@
 #include <fstream>
 #include <string>
 
+#include "tests/support/sanitizer.h"
+
 namespace {
 
 struct Result {
@@ -113,7 +115,10 @@ TEST(HardeningCli, AnEnvelopeOfAMillionPointsStreamsToTheFileInBoundedMemory) {
   const std::string out = ::testing::TempDir() + "envelope.csv";
   const Result r = run("envelope --rig picosat --resolution 100000 --out " + out);
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_LT(r.maxRssKiB, 60 * 1024) << "peak RSS " << r.maxRssKiB << " KiB";
+  // The bound is the plain build's: AddressSanitizer's shadow memory and quarantine of freed
+  // blocks add tens of megabytes whatever the resolution (the file is still checked there).
+  if (!cmg::test::kAddressSanitizer)
+    EXPECT_LT(r.maxRssKiB, 60 * 1024) << "peak RSS " << r.maxRssKiB << " KiB";
   std::ifstream in(out);
   std::string header;
   std::getline(in, header);

@@ -231,7 +231,8 @@ class FrameProxy {
     const std::size_t n = std::min(pf.payload.size(), devices::kMaxPayload);
     raw[8] = static_cast<std::uint8_t>(n);
     raw[9] = static_cast<std::uint8_t>(n >> 8);
-    std::memcpy(raw + devices::kFrameHeaderSize, pf.payload.data(), n);
+    if (n > 0)  // an empty payload's data() may be null, which memcpy must not get
+      std::memcpy(raw + devices::kFrameHeaderSize, pf.payload.data(), n);
     const std::size_t body = devices::kFrameHeaderSize + n;
     std::uint32_t crc = devices::crc32c(raw, body);
     if (pf.badCrc) crc ^= 0x00010000u;

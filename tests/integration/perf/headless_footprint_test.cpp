@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/support/child_process.h"
+#include "tests/support/sanitizer.h"
 
 namespace {
 
@@ -25,6 +26,9 @@ using cmg::test::tempPath;
 TEST(RunSetUp, AZeroLengthRunStaysWithinAFewMegabytesOfTheVersionCommand) {
   // Best of three against allocator noise; the former queues alone were 8 MB (summary), and
   // 16 MB with a run log.
+  if (cmg::test::kAddressSanitizer)
+    GTEST_SKIP() << "RSS budgets are the plain build's: AddressSanitizer's shadow memory and "
+                    "quarantine add megabytes to every allocation pattern";
   long version = 1L << 30, run = 1L << 30, logged = 1L << 30;
   const std::string runs = tempPath("runs");
   for (int k = 0; k < 3; ++k) {
