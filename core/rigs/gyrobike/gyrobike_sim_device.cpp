@@ -33,6 +33,7 @@ void GyrobikeSimDevice::configure(const ParameterRegistry& params, double contro
                       " s is not positive");
   }
   binding_.bind(params, p_);
+  refreshCableTorque();
   period_ = controlPeriod_s;
   initial_ = SimState{};
   omegaInitialSet_ = false;
@@ -141,7 +142,7 @@ DriveForces GyrobikeSimDevice::forces(const SimState& x) const noexcept {
                          p_.wheel_torque_max) -
               p_.wheel_viscous * x[kOmega];
   double roll = p_.roll_disturbance - p_.roll_viscous * x[kPhiDot];
-  if (p_.imperfections) roll += -p_.mgl() * std::sin(p_.cable_offset);
+  if (p_.imperfections) roll += cableTorque_;
   if (x[kPhi] > p_.roll_stop) {
     roll +=
         std::min(0.0, -p_.stop_stiffness * (x[kPhi] - p_.roll_stop) - p_.stop_damping * x[kPhiDot]);
@@ -178,6 +179,14 @@ void GyrobikeSimDevice::advance(double dt) noexcept {
 void GyrobikeSimDevice::onParameter(std::size_t index, double value) noexcept {
   ParamGroup group;
   binding_.apply(index, value, p_, group);
+  refreshCableTorque();
+}
+
+// The cable's roll torque depends on parameters only: computed when one changes, not in each of
+// the derivative's evaluations (a sine per evaluation, 40 of them a tick, was a tenth of the
+// plant's time). Same expression, so the same value to the bit.
+void GyrobikeSimDevice::refreshCableTorque() noexcept {
+  cableTorque_ = -p_.mgl() * std::sin(p_.cable_offset);
 }
 
 bool GyrobikeSimDevice::syncToMeasurement(const double* sensors) noexcept {

@@ -76,6 +76,7 @@ class GyrobikeSimDevice final : public OdeSimDevice<SimState> {
 
  private:
   double gaussian() noexcept;
+  void refreshCableTorque() noexcept;
 
   GyrobikeParams p_;
   GyrobikeParamBinding binding_;
@@ -84,7 +85,7 @@ class GyrobikeSimDevice final : public OdeSimDevice<SimState> {
   bool latched_ = true;
   double cmdRate_ = 0.0;
   double cmdOmega_ = 0.0;
-  double cableTorque_ = 0.0;
+  double cableTorque_ = 0.0;  // −m g l sin(cable_offset), N·m (refreshCableTorque)
   double lastRead_ = 0.0;
   double gimbalNoise_ = 0.0;
   std::mt19937_64 rng_;

@@ -117,8 +117,9 @@ TEST(HardeningCli, AnEnvelopeOfAMillionPointsStreamsToTheFileInBoundedMemory) {
   ASSERT_EQ(r.status, 0) << r.output;
   // The bound is the plain build's: AddressSanitizer's shadow memory and quarantine of freed
   // blocks add tens of megabytes whatever the resolution (the file is still checked there).
-  if (!cmg::test::kAddressSanitizer)
+  if (!cmg::test::kAddressSanitizer) {
     EXPECT_LT(r.maxRssKiB, 60 * 1024) << "peak RSS " << r.maxRssKiB << " KiB";
+  }
   std::ifstream in(out);
   std::string header;
   std::getline(in, header);
