@@ -9,10 +9,10 @@
 #   tsan     runtime, devices and conformance tests under ThreadSanitizer (build-tsan/)
 #   fuzz     each libFuzzer target for CMGLAB_FUZZ_SECONDS (20) s (tests/fuzz/run.sh)
 # Usage:
-#   scripts/test.sh                  # what CI runs: deps hygiene build test fuzz
+#   scripts/test.sh                  # what CI runs: every stage (= --all)
 #   scripts/test.sh --all            # every stage, asan and tsan included
 #   scripts/test.sh --sanitize       # deps, asan, tsan
-#   scripts/test.sh --no-sanitize    # every stage but asan and tsan (today's default)
+#   scripts/test.sh --no-sanitize    # every stage but asan and tsan (a quick local run)
 #   scripts/test.sh --stages hygiene,fuzz
 # A failing stage does not stop the later ones (a failed build skips its tests); the stage table
 # at the end gives each stage's result, wall time, CPU time and the load average at its start.
@@ -22,9 +22,8 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${CMGLAB_BUILD_DIR:-$here/build}"
 jobs="${CMGLAB_TEST_JOBS:-2}"
 all_stages=(deps hygiene build test asan tsan fuzz)
-# asan and tsan are not in the default (CI) run until the whole suite has run clean under them
-# on an idle machine (docs/testing.md, "CI budget"); --all or --sanitize runs them.
-stages=(deps hygiene build test fuzz)
+# The default is CI's: every stage, the sanitizer trees included (their budget: docs/testing.md).
+stages=("${all_stages[@]}")
 while [ $# -gt 0 ]; do
   case "$1" in
     --all) stages=("${all_stages[@]}") ;;
