@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "app/cli/ident_command.h"
 
-#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -9,66 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include "core/common/errors.h"
-#include "core/ident/chr_tuning.h"
-#include "core/ident/fopdt_fit.h"
-#include "core/ident/integrating_fit.h"
-#include "core/ident/step_metrics.h"
+#include "core/ident/step_test_report.h"
 
 namespace cmg::app {
-
-namespace {
-
-// JSON has no NaN/inf: a level that was never reached is null.
-nlohmann::json number(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
-}
-
-nlohmann::json identify(const core::StepData& data) {
-  nlohmann::json out;
-  const core::StepMetrics m = core::computeStepMetrics(data);
-  out["metrics"] = {{"gain", number(m.gain)},
-                    {"delay_s", number(m.delay_s)},
-                    {"rise_time_s", number(m.rise_time_s)},
-                    {"time63_s", number(m.time63_s)},
-                    {"response_time_s", number(m.response_time_s)},
-                    {"overshoot_pct", number(m.overshoot_pct)},
-                    {"max_error", number(m.max_error)},
-                    {"static_error", number(m.static_error)},
-                    {"step_time_s", m.step.tStep},
-                    {"u0", m.step.u0},
-                    {"u1", m.step.u1},
-                    {"y0", m.step.y0},
-                    {"y_final", m.step.yFinal}};
-  const core::FopdtFit fit = core::leastSquaresFopdt(data);
-  const core::BroidaFit& b = fit.start;
-  out["broida"] = {{"K", b.model.K}, {"T", b.model.T}, {"L", b.model.L},
-                   {"t1", b.t1},     {"t2", b.t2},     {"valid", b.valid}};
-  out["least_squares"] = {{"K", fit.model.K},
-                          {"T", fit.model.T},
-                          {"L", fit.model.L},
-                          {"rms", fit.rms},
-                          {"iterations", fit.iterations},
-                          {"converged", fit.converged}};
-  try {
-    nlohmann::json entries = nlohmann::json::array();
-    for (const auto& e : core::chrTable(fit.model)) {
-      entries.push_back({{"objective", core::toString(e.objective)},
-                         {"overshoot_pct", e.overshootPct},
-                         {"type", core::toString(e.type)},
-                         {"Kc", e.gains.Kc},
-                         {"Ti", number(e.gains.Ti)},
-                         {"Td", e.gains.Td}});
-    }
-    out["chr"] = {{"model", "least_squares"},
-                  {"a", fit.model.K * fit.model.L / fit.model.T},
-                  {"entries", entries}};
-  } catch (const core::InputError& e) {
-    out["chr"] = {{"model", "least_squares"}, {"error", e.what()}};
-  }
-  return out;
-}
-
-}  // namespace
 
 void addIdentCommand(CLI::App& root, CommandContext& context) {
   struct Options {
@@ -93,23 +35,9 @@ void addIdentCommand(CLI::App& root, CommandContext& context) {
                   "Write the JSON to FILE instead of stdout ('-': stdout)");
   cmd->callback([o, &context]() {
     const core::StepData data = core::readStepCsv(o->step, o->timeCol, o->inputCol, o->outputCol);
-    nlohmann::json out;
-    if (o->integrating) {
-      const core::IntegratingFit fit = core::identifyIntegrating(data);
-      out = identify(core::differentiate(data, std::max<std::size_t>(1, data.size() / 200)));
-      const core::PositionPiGains pi = core::simcPositionPi(fit.model);
-      out["integrating"] = {
-          {"Kv", fit.model.Kv},
-          {"T", fit.model.T},
-          {"L", fit.model.L},
-          {"rms", fit.rms},
-          {"converged", fit.converged},
-          {"position_pi", {{"Kc", pi.Kc}, {"Ti", pi.Ti}, {"b", pi.b}, {"tau_c", pi.tauC}}}};
-    } else {
-      out = identify(data);
-    }
+    // The same report the GUI's "Identify & tune" panel shows (core/ident/step_test_report.h).
+    nlohmann::json out = core::toJson(core::identifyStepTest(data, o->integrating));
     out["source"] = o->step;
-    out["samples"] = data.size();
     const std::string text = out.dump(2) + "\n";
     if (o->summary.empty() || o->summary == "-") {
       std::cout << text;

@@ -10,8 +10,11 @@
 //   chr            Chien–Hrones–Reswick table from the least-squares model ({a, entries: [...]},
 //                  or {error} when the model has no dead time)
 //   integrating    with --integrating (a position record from a velocity-command step): the
-//                  integrating model {Kv, T, L, rms} and the SIMC position PI {Kc, Ti, b, tau_c};
-//                  metrics/broida/least_squares then describe the differentiated (velocity) record.
+//                  integrating model {Kv, T, L, rms}, the SIMC position PI {Kc, Ti, b, tau_c}
+//                  and `chr` {model "reaction_curve", slope, apparent_delay_s, a, entries: the
+//                  six CHR regulation rows} for the position loop (core/ident/step_test_report.h);
+//                  metrics/broida/least_squares/chr then describe the differentiated (velocity)
+//                  record.
 // Default columns t, u, y. Bad CSV → InputError "FILE:LINE: column 'NAME': ..." (exit 2).
 // --summary FILE writes the JSON there instead of stdout ("-": stdout).
 
