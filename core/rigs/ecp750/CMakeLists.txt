@@ -8,6 +8,7 @@ add_library(cmg_rig_ecp750 STATIC
   ecp750_rig.cpp
   ecp750_sim_device.cpp
   geometric_phase_controller.cpp
+  loop_plan.cpp
 )
 cmglab_layer(cmg_rig_ecp750 PATHS core/rigs/ecp750)
 target_link_libraries(cmg_rig_ecp750 PUBLIC cmg_rig)

@@ -16,3 +16,7 @@ endif()
 if(TARGET cmg_rigs)
   cmglab_add_gtest(ecp750_robustness_test SOURCES ecp750_robustness_test.cpp LIBS cmg_session)
 endif()
+# The planning preview (issue 15 §3): dry runs of the presets against the formula and the twin.
+if(TARGET cmg_rigs)
+  cmglab_add_gtest(ecp750_plan_test SOURCES plan_test.cpp LIBS cmg_session TIMEOUT 600)
+endif()
