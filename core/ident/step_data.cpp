@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string_view>
@@ -96,28 +97,57 @@ std::string_view trimView(std::string_view s) {
   return s.substr(b, e - b + 1);
 }
 
-std::string readWholeFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot read");
-  std::string text;
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size > 0) {
-    text.resize(static_cast<std::size_t>(size));
-    in.seekg(0, std::ios::beg);
-    in.read(text.data(), size);
-    text.resize(static_cast<std::size_t>(in.gcount()));
-  } else {
-    // Not seekable (a pipe): read it as a stream.
-    in.clear();
-    in.seekg(0, std::ios::beg);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    text = ss.str();
+// The lines of a file, read in fixed chunks into one reused buffer: a view of each line (without
+// its '\n'), valid until the next call. The former reader held the whole file (zero-filled,
+// then copied into: tens of MB of fresh pages for a 1e6-row file); a chunk stays in cache.
+// A line longer than the buffer grows it. Same lines as splitting the whole text on '\n': the
+// last one may end without a newline; an empty file has none.
+class ChunkedLines {
+ public:
+  explicit ChunkedLines(const std::string& path) : path_(path), in_(path, std::ios::binary) {
+    if (!in_) throw InputError(path + ": cannot read");
+    buf_.resize(kChunk);
   }
-  if (in.bad()) throw InputError(path + ": cannot read");
-  return text;
-}
+
+  bool next(std::string_view* line) {
+    for (;;) {
+      if (begin_ < end_) {
+        const char* s = buf_.data() + begin_;
+        if (const void* nl = std::memchr(s, '\n', end_ - begin_)) {
+          const std::size_t len = static_cast<std::size_t>(static_cast<const char*>(nl) - s);
+          *line = std::string_view(s, len);
+          begin_ += len + 1;
+          return true;
+        }
+      }
+      if (eof_) {
+        if (begin_ == end_) return false;
+        *line = std::string_view(buf_.data() + begin_, end_ - begin_);
+        begin_ = end_;
+        return true;
+      }
+      // The partial line to the front, then more of the file behind it.
+      const std::size_t rest = end_ - begin_;
+      if (begin_ > 0 && rest > 0) std::memmove(buf_.data(), buf_.data() + begin_, rest);
+      begin_ = 0;
+      end_ = rest;
+      if (end_ == buf_.size()) buf_.resize(2 * buf_.size());
+      in_.read(buf_.data() + end_, static_cast<std::streamsize>(buf_.size() - end_));
+      const std::streamsize got = in_.gcount();
+      if (in_.bad()) throw InputError(path_ + ": cannot read");
+      end_ += static_cast<std::size_t>(got);
+      eof_ = in_.eof() || got == 0;
+    }
+  }
+
+ private:
+  static constexpr std::size_t kChunk = std::size_t{1} << 18;
+  const std::string& path_;
+  std::ifstream in_;
+  std::vector<char> buf_;
+  std::size_t begin_ = 0, end_ = 0;
+  bool eof_ = false;
+};
 
 // A cell as a number, as strtod would read it (the former reader's contract): from_chars for
 // the common case, strtod on a copy for what from_chars reads differently (a leading '+', hex,
@@ -152,22 +182,14 @@ bool parseCell(std::string_view text, double* out) {
 
 StepData readStepCsv(const std::string& path, const std::string& timeColumn,
                      const std::string& inputColumn, const std::string& outputColumn) {
-  // One read of the whole file and views into it: no std::string per line or per cell (the
-  // former getline-and-split reader spent most of an `ident` on its allocations).
-  const std::string text = readWholeFile(path);
+  // Views into a chunk of the file: no std::string per line or per cell (the former
+  // getline-and-split reader spent most of an `ident` on its allocations).
+  ChunkedLines lines(path);
   StepData data;
   data.source = path;
-  const std::size_t size = text.size();
-  std::size_t pos = 0;
   int lineNo = 0;
   auto nextLine = [&](std::string_view* line) {
-    if (pos >= size) return false;
-    const char* start = text.data() + pos;
-    const void* nl = std::memchr(start, '\n', size - pos);
-    const std::size_t len =
-        nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - start) : size - pos;
-    *line = std::string_view(start, len);
-    pos += len + 1;
+    if (!lines.next(line)) return false;
     ++lineNo;
     return true;
   };
@@ -193,6 +215,9 @@ StepData readStepCsv(const std::string& path, const std::string& timeColumn,
   const std::size_t ct = column(timeColumn), cu = column(inputColumn), cy = column(outputColumn);
   const std::size_t needed = std::max({ct, cu, cy}) + 1;
   // A rough row count from the file size keeps the three vectors from reallocating many times.
+  std::error_code sizeError;
+  const std::uintmax_t fileSize = std::filesystem::file_size(path, sizeError);
+  const std::size_t size = sizeError ? 0 : static_cast<std::size_t>(fileSize);
   const std::size_t guess = std::min<std::size_t>(size / (2 * needed + 1), std::size_t{1} << 26);
   data.t.reserve(guess);
   data.u.reserve(guess);
@@ -232,7 +257,10 @@ StepData readStepCsv(const std::string& path, const std::string& timeColumn,
       throw InputError(path + ":" + std::to_string(lineNo) + ": column '" + timeColumn +
                        "': " + std::string(cells[0]) + " is not after the previous time");
   }
-  data.validate();
+  // Every sample was checked as it was read (finite cells, time increasing, equal lengths by
+  // construction): only the sample count is left of validate(), which locateStep() and the fits
+  // run again anyway.
+  if (data.size() < 8) data.validate();
   return data;
 }
 

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -109,6 +110,44 @@ TEST(IdentStepCsv, ShortRowNamesTheMissingColumnAndItsCellCount) {
   const std::string path = writeTemp(uniqueName("ident_short"), "t,u,y\n0,0,0\n1,0\n2,1,1\n");
   const std::string msg = messageOf(path);
   EXPECT_NE(msg.find(path + ":3: 2 cells, column 'y' is missing"), std::string::npos) << msg;
+}
+
+// The reader takes the file in chunks of a few hundred KiB: rows that straddle a chunk edge, a
+// comment line longer than a chunk and a last row without a newline read as in one piece.
+TEST(IdentStepCsv, RowsAcrossChunkEdgesAndALineLongerThanAChunkReadWhole) {
+  std::string text = "t,u,y\n";
+  std::vector<double> expected;
+  const int rows = 60000;  // ~1.5 MB: several chunks
+  for (int k = 0; k < rows; ++k) {
+    if (k == 20000) text += "#" + std::string(700000, 'x') + "\n";  // longer than a chunk
+    const double y = 0.001 * k + 1.0 / 3.0;
+    char line[96];
+    std::snprintf(line, sizeof line, "%d,%d,%.17g\n", k, k >= 100 ? 1 : 0, y);
+    text += line;
+    expected.push_back(y);
+  }
+  text.pop_back();  // no newline after the last row
+  const std::string path = writeTemp(uniqueName("ident_chunks"), text);
+  const StepData d = readStepCsv(path);
+  std::remove(path.c_str());
+  ASSERT_EQ(d.size(), static_cast<std::size_t>(rows));
+  for (int k = 0; k < rows; ++k) {
+    ASSERT_EQ(d.t[static_cast<std::size_t>(k)], k) << k;
+    ASSERT_EQ(d.y[static_cast<std::size_t>(k)], expected[static_cast<std::size_t>(k)]) << k;
+  }
+  EXPECT_EQ(locateStep(d).index, 100u);
+}
+
+// A bad cell past the first chunk is still reported with its own line number.
+TEST(IdentStepCsv, BadCellBeyondTheFirstChunkNamesItsLine) {
+  std::string text = "t,u,y\n";
+  for (int k = 0; k < 50000; ++k)
+    text += std::to_string(k) + ",1," + (k == 45000 ? "oops" : "2") + "\n";
+  const std::string path = writeTemp(uniqueName("ident_chunk_bad"), text);
+  const std::string msg = messageOf(path);
+  std::remove(path.c_str());
+  EXPECT_NE(msg.find(path + ":45002: column 'y': 'oops' is not a number"), std::string::npos)
+      << msg;
 }
 
 }  // namespace
