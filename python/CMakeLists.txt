@@ -16,6 +16,12 @@ function(cmglab_python_missing what)
   endif()
 endfunction()
 
+# A sanitized module cannot be loaded into an unsanitized /usr/bin/python3 (the sanitizer's
+# runtime must come first in the process): scripts/sanitize.sh's trees go without it.
+if(CMGLAB_SANITIZE)
+  cmglab_python_missing("CMGLAB_SANITIZE=${CMGLAB_SANITIZE}: a sanitized module does not load into python3")
+  return()
+endif()
 find_program(CMGLAB_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT CMGLAB_PYTHON3)
   cmglab_python_missing("no /usr/bin/python3")
