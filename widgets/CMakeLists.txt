@@ -21,10 +21,13 @@ add_library(cmg_widgets STATIC
   envelope_view.cpp
   envelope_panel.cpp
   runs_panel.cpp
+  ident_panel.cpp
 )
 set_target_properties(cmg_widgets PROPERTIES AUTOMOC ON)
 target_include_directories(cmg_widgets PUBLIC ${PROJECT_SOURCE_DIR})
 # Core headers use `signals` as a name: Qt keywords off, Q_SIGNALS / Q_EMIT instead.
 target_compile_definitions(cmg_widgets PUBLIC QT_NO_KEYWORDS)
+# The "Identify & tune" panel shows core/ident's report (types and pure functions).
+target_link_libraries(cmg_widgets PUBLIC cmg_ident)
 target_link_libraries(cmg_widgets PUBLIC cmg_core Qt5::Widgets Qt5::Svg Qt5::DataVisualization
                                          PkgConfig::QWT)

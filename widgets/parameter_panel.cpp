@@ -323,6 +323,25 @@ QString ParameterPanel::editParameter(const QString& name, const QString& text) 
   }
 }
 
+QString ParameterPanel::applyValues(const QVector<QPair<QString, double>>& values,
+                                    const QString& label) {
+  if (!registry_) return tr("no rig loaded");
+  for (const auto& [name, value] : values)
+    if (!registry_->find(name.toStdString())) return tr("unknown parameter '%1'").arg(name);
+  bool changes = false;
+  for (const auto& [name, value] : values)
+    changes = changes || registry_->value(*registry_->find(name.toStdString())) != value;
+  if (!changes) return {};  // nothing to do, and no empty step in the undo history
+  undo_->beginMacro(label);
+  QString reason;
+  for (const auto& [name, value] : values) {
+    reason = applyEdit(*registry_->find(name.toStdString()), value, true);
+    if (!reason.isEmpty()) break;
+  }
+  undo_->endMacro();
+  return reason;
+}
+
 bool ParameterPanel::saveSet(const QString& path, QString* error) {
   if (!registry_) {
     if (error) *error = tr("no rig loaded");

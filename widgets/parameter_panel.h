@@ -21,7 +21,9 @@
 #include <vector>
 
 #include <QHash>
+#include <QPair>
 #include <QString>
+#include <QVector>
 #include <QWidget>
 
 #include "core/params/parameter_registry.h"
@@ -58,6 +60,11 @@ class ParameterPanel : public QWidget {
   /// *error is empty when the user cancelled.
   bool loadSet(const QString& path, bool confirm, QString* error);
 
+  /// Applies several values by name as one undo step (`label` names it in the undo history), each
+  /// through the applier like a typed edit (the run log stamps each one). Stops at the first
+  /// refusal (what went through stays, and is undone with the rest) and returns its reason;
+  /// "" when all were applied. The "Identify & tune" panel applies gains through this.
+  QString applyValues(const QVector<QPair<QString, double>>& values, const QString& label);
   /// Re-reads every value from the registry (after changes made elsewhere, e.g. a sequence).
   void refreshValues();
   QUndoStack* undoStack() const { return undo_; }

@@ -14,6 +14,8 @@ add_library(cmg_gui STATIC
   rig_views.cpp
   plot_presets.cpp
   envelope_feeder.cpp
+  ident_target.cpp
+  ident_controller.cpp
   run_library.cpp
   status_panel.cpp
   main_window.cpp

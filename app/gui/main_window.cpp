@@ -22,6 +22,7 @@
 
 #include "app/gui/connect_progress.h"
 #include "app/gui/envelope_feeder.h"
+#include "app/gui/ident_controller.h"
 #include "app/gui/rig_views.h"
 #include "app/gui/run_controller.h"
 #include "app/gui/run_guard.h"
@@ -35,6 +36,7 @@
 #include "widgets/device_dialog.h"
 #include "widgets/envelope_panel.h"
 #include "widgets/event_log.h"
+#include "widgets/ident_panel.h"
 #include "widgets/parameter_panel.h"
 #include "widgets/plot_tabs.h"
 #include "widgets/runs_panel.h"
@@ -75,6 +77,13 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   logDock_ = addDock(tr("Event log"), "eventLogDock", log_, Qt::BottomDockWidgetArea);
   runsDock_ = addDock(tr("Runs"), "runsDock", runs_, Qt::BottomDockWidgetArea);
   envelope_->hide();  // shown as a plot tab for the picosat rig (openRig)
+  ident_ = new widgets::IdentPanel(this);
+  ident_->hide();  // a plot tab for rigs with a step test (openRig)
+  identControl_ =
+      new IdentController(run_, params_, ident_,
+                          {[this](const QString& path) { return openSequence(path); },
+                           [this] { startRun(); }, [this] { return runs_->selectedDir(); }},
+                          this);
 
   // Toolbar: rig selector and device connection.
   QToolBar* bar = addToolBar(tr("Rig"));
@@ -350,6 +359,7 @@ QString MainWindow::openRig(const QString& rig, const QString& device) {
     plots_->addPanelTab(PlotTitles::tr(kEnvelopeTab), envelope_, 1);
     feeder_->update(*run_->parameters(), true);
   }
+  if (identControl_->target()) plots_->addPanelTab(PlotTitles::tr(kIdentTab), ident_);
   error = run_->connectDevice(device);
   // Open the paper's maneuver ready to start (a lab user should not need the docs for it); what
   // the user tuned for this rig earlier in the session stays.

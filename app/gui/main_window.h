@@ -31,6 +31,7 @@ class QPushButton;
 namespace cmg::widgets {
 class EnvelopePanel;
 class EventLog;
+class IdentPanel;
 class ParameterPanel;
 class PlotTabs;
 class RunsPanel;
@@ -43,6 +44,7 @@ namespace cmg::app {
 
 class ConnectProgress;
 class EnvelopeFeeder;
+class IdentController;
 struct LoadedRun;
 class RunController;
 class RunGuard;
@@ -69,6 +71,9 @@ class MainWindow : public QMainWindow {
   widgets::EnvelopePanel* envelopePanel() const { return envelope_; }
   StatusPanel* statusPanel() const { return status_; }
   widgets::RunsPanel* runsPanel() const { return runs_; }
+  /// The "Identify & tune" tab (rigs with a step test) and its logic.
+  widgets::IdentPanel* identPanel() const { return ident_; }
+  IdentController* identController() const { return identControl_; }
   /// Adds the recorded run at `dir` to the overlays of the plots (strip charts and XY plots, each
   /// run its own colours); a run of another rig is refused. Returns "" or the error.
   QString overlayRun(const QString& dir);
@@ -115,6 +120,8 @@ class MainWindow : public QMainWindow {
   widgets::EventLog* log_;
   widgets::EnvelopePanel* envelope_;
   widgets::RunsPanel* runs_;
+  widgets::IdentPanel* ident_;
+  IdentController* identControl_;
   std::vector<std::unique_ptr<LoadedRun>> overlays_;  // each its own colours on the plots
   StatusPanel* status_;
   std::unique_ptr<EnvelopeFeeder> feeder_;
