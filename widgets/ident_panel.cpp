@@ -197,8 +197,6 @@ IdentPanel::IdentPanel(QWidget* parent) : QWidget(parent) {
   metricsTable_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
   metricsTable_->verticalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   metricsTable_->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-  metricsTable_->setFixedHeight(metricsTable_->horizontalHeader()->sizeHint().height() +
-                                3 * metricsTable_->verticalHeader()->defaultSectionSize() + 4);
   metricsNote_ = new QLabel(loopBox);
   metricsNote_->setObjectName(QStringLiteral("identLoopNote"));
   metricsNote_->setWordWrap(true);
@@ -570,6 +568,11 @@ void IdentPanel::showLoopMetrics(const LoopMetricsColumn& twin, const LoopMetric
     metricsTable_->setItem(2, c, item);
   }
   metricsNote_->setText(notes.join(QStringLiteral("; ")));
+  // Exactly three rows tall: no empty band under them, no scroll bar.
+  metricsTable_->resizeRowsToContents();
+  int h = metricsTable_->horizontalHeader()->sizeHint().height() + 2 * metricsTable_->frameWidth();
+  for (int r = 0; r < 3; ++r) h += metricsTable_->rowHeight(r);
+  metricsTable_->setFixedHeight(h);
 }
 
 }  // namespace cmg::widgets
