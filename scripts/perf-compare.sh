@@ -11,7 +11,8 @@
 #   picosat three-axis slew (loop µs/tick from the summary's compute mean; whole process ×RT),
 #   start-up (`--version`, a zero-length ECP run: CPU ms, peak RSS), the ECP multi-loop and
 #   gyrobike recovery presets (whole-process real-time factor per CPU second), `ident --step`
-#   and `ident --integrating` on a 1e6-row file, and picosat_bench's three-axis slew.
+#   and `ident --integrating` on a 1e6-row file, `ident --step` on the same rows without a step
+#   (the CSV reader alone: read, then refused), and picosat_bench's three-axis slew.
 set -euo pipefail
 before="${1:?usage: perf-compare.sh BEFORE_BUILD AFTER_BUILD [N] [--callgrind]}"
 after="${2:?usage: perf-compare.sh BEFORE_BUILD AFTER_BUILD [N] [--callgrind]}"
@@ -65,6 +66,15 @@ with open(csv, "w") as f:
         y = 2.0 * (1.0 - math.exp(-(t - 1.0) / 0.5)) if t >= 1.0 else 0.0
         f.write("%.5f,%g,%.9g\n" % (t, u, y + 1e-4 * math.sin(1e3 * t)))
 
+# The same rows with the input held (no step): `ident --step` reads the file, then refuses it —
+# the CSV reader alone.
+flat = os.path.join(tmp, "flat-1e6.csv")
+with open(csv) as src, open(flat, "w") as f:
+    f.write(src.readline())
+    for line in src:
+        t, u, y = line.rstrip("\n").split(",")
+        f.write("%s,0,%s\n" % (t, y))
+
 seq = lambda rig, name: os.path.join(res, "sequences", rig, name + ".json")
 cases = [
     ("picosat three-axis slew", ["run", "--rig", "picosat", "--sequence", seq("picosat", "three-axis-slew"), "--summary", "-"], "run"),
@@ -74,6 +84,7 @@ cases = [
     ("gyrobike recovery", ["run", "--rig", "gyrobike", "--sequence", seq("gyrobike", "recovery"), "--summary", "-"], "run"),
     ("ident --step, 1e6 rows", ["ident", "--step", csv], "cpu"),
     ("ident --integrating, 1e6-row settling response", ["ident", "--step", csv, "--integrating"], "once"),
+    ("CSV reader alone: ident --step, 1e6 rows without a step", ["ident", "--step", flat], "cpu"),
 ]
 
 load0 = " ".join(open("/proc/loadavg").read().split()[0:3])
@@ -132,7 +143,10 @@ def libs(build):
 rows.append(("cmglab links", libs(before), libs(after), ""))
 rows.append(("picosat_bench BM_ThreeAxisSlewHeadless", bench(before), bench(after), ""))
 if callgrind:
-    for label, args in (("instructions: picosat three-axis slew", cases[0][1]), ("instructions: cmglab --version", ["--version"])):
+    for label, args in (("instructions: picosat three-axis slew", cases[0][1]),
+                        ("instructions: picosat zero-length run", ["run", "--rig", "picosat", "--duration", "0"]),
+                        ("instructions: gyrobike recovery", cases[4][1]),
+                        ("instructions: cmglab --version", ["--version"])):
         ib, ia = instructions([os.path.join(before, "cmglab")] + args), instructions([os.path.join(after, "cmglab")] + args)
         rows.append((label, "%.3g" % ib, "%.3g" % ia, "%.2f×" % (ib / ia)))
 

@@ -174,8 +174,13 @@ std::size_t envelopeDirectionCount(std::size_t resolution) {
   return resolution + 14;
 }
 
-EnvelopeSummary streamEnvelope(double beta, double h, std::size_t resolution,
-                               const EnvelopePointSink& sink) {
+namespace {
+
+// The sampling loop shared by every entry point, templated on what receives the points so that
+// computeEnvelope and the singular-point index write them straight into their arrays (one call
+// per direction, inlined) instead of through a std::function per point.
+template <class BlockSink>
+EnvelopeSummary sampleEnvelope(double beta, double h, std::size_t resolution, BlockSink&& sink) {
   if (!(h > 0.0) || !std::isfinite(h)) {
     throw InputError("envelope: rotor momentum h = " + std::to_string(h) + " must be > 0");
   }
@@ -187,6 +192,7 @@ EnvelopeSummary streamEnvelope(double beta, double h, std::size_t resolution,
   for (double& m : s.maxAlong) m = -std::numeric_limits<double>::infinity();
   s.minSupport = std::numeric_limits<double>::infinity();
   DirectionData d;
+  EnvelopePoint block[16];
   const std::size_t directions = envelopeDirectionCount(resolution);
   for (std::size_t k = 0; k < directions; ++k) {
     const Eigen::Vector3d u = sampleDirection(geo, resolution, k);
@@ -197,15 +203,23 @@ EnvelopeSummary streamEnvelope(double beta, double h, std::size_t resolution,
       s.minSupport = support;
       s.minSupportDirection = u;
     }
+    // Σ ε_i p_i for the 16 sign sets, summed in unit order ((±p1 ± p2) ± p3) ± p4 as a loop
+    // from zero would (0 ± p1 is exact), but sharing the partial sums: 28 vector sums, not 64.
+    Eigen::Vector3d s12[4], s123[8];
+    for (unsigned m = 0; m < 4; ++m) {
+      // 0 − p rather than −p: the same signed zeros as the former running sum.
+      const Eigen::Vector3d a = (m & 1u) ? Eigen::Vector3d(d.p.col(0))
+                                         : Eigen::Vector3d(Eigen::Vector3d::Zero() - d.p.col(0));
+      s12[m] = (m & 2u) ? Eigen::Vector3d(a + d.p.col(1)) : Eigen::Vector3d(a - d.p.col(1));
+    }
+    for (unsigned m = 0; m < 8; ++m) {
+      s123[m] = (m & 4u) ? Eigen::Vector3d(s12[m & 3u] + d.p.col(2))
+                         : Eigen::Vector3d(s12[m & 3u] - d.p.col(2));
+    }
     for (unsigned signs = 0; signs < 16; ++signs) {
-      EnvelopePoint pt;
-      Eigen::Vector3d hsum = Eigen::Vector3d::Zero();
-      for (int i = 0; i < 4; ++i) {
-        if (signs & (1u << i))
-          hsum += d.p.col(i);
-        else
-          hsum -= d.p.col(i);
-      }
+      EnvelopePoint& pt = block[signs];
+      const Eigen::Vector3d hsum = (signs & 8u) ? Eigen::Vector3d(s123[signs & 7u] + d.p.col(3))
+                                                : Eigen::Vector3d(s123[signs & 7u] - d.p.col(3));
       pt.momentum = h * hsum;
       pt.direction = u;
       pt.signs = static_cast<std::uint8_t>(signs);
@@ -220,10 +234,27 @@ EnvelopeSummary streamEnvelope(double beta, double h, std::size_t resolution,
       }
       ++s.counts[external ? 0 : 1][static_cast<int>(pt.cls)];
       ++s.points;
-      if (sink) sink(pt);
     }
+    sink(static_cast<const EnvelopePoint*>(block), std::size_t{16});
   }
   return s;
+}
+
+}  // namespace
+
+EnvelopeSummary streamEnvelope(double beta, double h, std::size_t resolution,
+                               const EnvelopePointSink& sink) {
+  return sampleEnvelope(beta, h, resolution, [&sink](const EnvelopePoint* p, std::size_t n) {
+    if (!sink) return;
+    for (std::size_t i = 0; i < n; ++i) sink(p[i]);
+  });
+}
+
+EnvelopeSummary streamEnvelopeBlocks(double beta, double h, std::size_t resolution,
+                                     const EnvelopeBlockSink& sink) {
+  return sampleEnvelope(beta, h, resolution, [&sink](const EnvelopePoint* p, std::size_t n) {
+    if (sink) sink(p, n);
+  });
 }
 
 Envelope computeEnvelope(double beta, double h, std::size_t resolution) {
@@ -231,8 +262,9 @@ Envelope computeEnvelope(double beta, double h, std::size_t resolution) {
   env.beta = beta;
   env.h = h;
   if (resolution > 0) env.points.reserve(envelopeDirectionCount(resolution) * 16);
-  env.summary = streamEnvelope(beta, h, resolution,
-                               [&env](const EnvelopePoint& p) { env.points.push_back(p); });
+  env.summary = sampleEnvelope(beta, h, resolution, [&env](const EnvelopePoint* p, std::size_t n) {
+    env.points.insert(env.points.end(), p, p + n);
+  });
   return env;
 }
 

@@ -83,6 +83,14 @@ using EnvelopePointSink = std::function<void(const EnvelopePoint&)>;
 EnvelopeSummary streamEnvelope(double beta, double h, std::size_t resolution,
                                const EnvelopePointSink& sink);
 
+/// Receives the points of one sampled direction at a time (`count` ≤ 16, in stream order).
+using EnvelopeBlockSink = std::function<void(const EnvelopePoint* points, std::size_t count)>;
+
+/// streamEnvelope with one call per direction instead of one per point (for builders that copy
+/// what they keep into arrays of their own). Returns the summary.
+EnvelopeSummary streamEnvelopeBlocks(double beta, double h, std::size_t resolution,
+                                     const EnvelopeBlockSink& sink);
+
 /// Directions sampled for `resolution`: the lattice plus the 6 axes and the 8 directions ±g_i.
 /// Each gives 16 points (fewer only where u lies on a gimbal axis).
 std::size_t envelopeDirectionCount(std::size_t resolution);

@@ -100,6 +100,23 @@ class PicosatPlant {
     Eigen::Vector3d comOffset = Eigen::Vector3d::Zero();   ///< r = r0 + mass shift, body, m
   };
 
+  /// The part of a derivative evaluation that depends on the state and the parameters only
+  /// (not on the gimbal commands, the mass targets or t): an integrator that evaluates the same
+  /// state twice with different commands (the outputs at the end of a control period, then the
+  /// first stage of the next) computes it once. Body frame, SI.
+  struct StateTerms {
+    Matrix34 hd, cd;              ///< rotor and torque directions ĥ_i(δ_i), ĉ_i(δ_i)
+    Eigen::Matrix3d j, jdot;      ///< J(s), J̇(s, ṡ)
+    Eigen::Vector3d hMass;        ///< momentum of the moving masses
+    Eigen::Vector3d hTot;         ///< total angular momentum (body)
+    Eigen::Vector3d tauExt;       ///< gravity + bearing damping
+    Eigen::Vector3d com;          ///< centre-of-mass offset r
+    Eigen::Vector3d hKnownState;  ///< Σ ḣ_r,i ĥ_i + Σ h_r,i δ̇_i ĉ_i + J̇ ω
+    Eigen::Vector3d rhsState;     ///< τ_ext − ω × H − hKnownState
+    Vector4 hdot;                 ///< rotor momentum rates
+    Vector4 gyro;                 ///< h_r,i g_i·(ω × ĥ_i) (torque-driven gimbal rows)
+  };
+
   PicosatPlant() = default;
   /// Sets parameters; `servo` must outlive the plant. Owning thread.
   void configure(const PlantParams& params, const GimbalServo* servo);
@@ -122,6 +139,12 @@ class PicosatPlant {
 
   /// dx/dt at time t. Never allocates; `outputs` optional.
   void derivative(const State& x, State& dxdt, double t, Outputs* outputs = nullptr) const noexcept;
+  /// The same with the state terms of `x` computed beforehand by stateTerms(x, terms) (under
+  /// the current parameters). Never allocates.
+  void derivative(const State& x, const StateTerms& terms, State& dxdt, double t,
+                  Outputs* outputs = nullptr) const noexcept;
+  /// The command-independent terms of a derivative at `x`. Never allocates.
+  void stateTerms(const State& x, StateTerms& terms) const noexcept;
 
   /// CMG momentum (rotors + gimbal relative spin), body frame, N·m·s.
   Eigen::Vector3d cmgMomentum(const State& x) const noexcept;
@@ -133,6 +156,8 @@ class PicosatPlant {
   Eigen::Vector3d comOffset(const State& x) const noexcept;
   /// Total angular momentum about the bearing centre in the inertial frame, N·m·s.
   Eigen::Vector3d inertialMomentum(const State& x) const noexcept;
+  /// The same from the state terms of `x` (stateTerms(x, terms)): no second sincos per gimbal.
+  Eigen::Vector3d inertialMomentum(const State& x, const StateTerms& terms) const noexcept;
   /// Rotation body→inertial of the (normalised) quaternion in x.
   static Eigen::Matrix3d rotation(const State& x) noexcept;
   /// Renormalises the quaternion (after an integration step; R(q/|q|) is what the model uses,

@@ -62,7 +62,9 @@ constexpr std::size_t kExtraCount = sizeof(kExtraSignals) / sizeof(kExtraSignals
 
 }  // namespace
 
-PicosatRig::PicosatRig() : RigBase("picosat", kHold, &twin<PicosatSimDevice>) {
+PicosatRig::PicosatRig()
+    : RigBase("picosat", kHold, &twin<PicosatSimDevice>),
+      index_(std::make_shared<const SingularPointIndex>()) {
   layout_ = PicosatSimDevice::layout();
   addChannelSignals();
   firstExtra_ = signals_.size();
@@ -121,8 +123,8 @@ void PicosatRig::configure(const ParameterRegistry& params, double dt) {
   stopDecel_ = params.value("limits.stop_decel");
   bindings_ = bindParameters(params);
   const auto resolution = static_cast<std::size_t>(params.value("envelope.resolution"));
-  envelope_ = computeEnvelope(plant_.beta, plant_.h, resolution);
-  index_.build(envelope_);
+  // Only the index is kept (positions and kind/class/signs), not the 56-byte envelope points.
+  index_ = sharedSingularPointIndex(plant_.beta, plant_.h, resolution);
   nearestTracker_.reset();
   // gimbal_position: encoder resolution and the PI gains (rad/s of rate command per rad).
   double cpr = params.value("gimbal_loop.counts_per_rev");
@@ -278,7 +280,7 @@ void PicosatRig::update(const TickInput& in, double* actuators, double* signals)
   for (int j = 0; j < 3; ++j) actuators[kActuatorMass + j] = ambs_.targets()[j];
   lastCommand_ = cmd;
   if (mode_ != kGimbalPosition) gimbalRef_ = m.delta;
-  fillSignals(m, actuators, signals);
+  fillSignals(m, hCmg, actuators, signals);
 }
 
 void PicosatRig::linkLostCommands(double* actuators) const noexcept {
@@ -300,19 +302,21 @@ bool PicosatRig::updateSafeStop(const TickInput& in, double* actuators, double* 
   gimbalRef_ = m.delta;
   Matrix34 hd, cd;
   geometry_.directions(m.delta, hd, cd);
-  Vector4 active;
+  Vector4 active, hUnit;
   for (std::size_t i = 0; i < 4; ++i) {
     active[static_cast<int>(i)] = plant_.units[i] == UnitState::Enabled ? 1.0 : 0.0;
+    hUnit[static_cast<int>(i)] = plant_.units[i] == UnitState::Failed ? 0.0 : plant_.h;
   }
   steering_.compute(cd * active.asDiagonal(), Eigen::Vector3d::Zero(), in.t, steer_);
   att_ = AttitudeCommand{};
   att_.error = attitudeError(m.q, target_);
   att_.errorAngle = att_.error.norm();
-  fillSignals(m, actuators, signals);
+  fillSignals(m, hd * hUnit, actuators, signals);
   return lastCommand_.isZero(0.0) && m.rate.cwiseAbs().maxCoeff() < kStopRate;
 }
 
-void PicosatRig::fillSignals(const Measured& m, const double* actuators, double* s) noexcept {
+void PicosatRig::fillSignals(const Measured& m, const Eigen::Vector3d& h, const double* actuators,
+                             double* s) noexcept {
   s[0] = m.q.w();
   s[1] = m.q.x();
   s[2] = m.q.y();
@@ -329,7 +333,6 @@ void PicosatRig::fillSignals(const Measured& m, const double* actuators, double*
   for (std::size_t i = 0; i < 4; ++i) {
     hUnit[static_cast<int>(i)] = plant_.units[i] == UnitState::Failed ? 0.0 : plant_.h;
   }
-  const Eigen::Vector3d h = geometry_.rotorDirections(m.delta) * hUnit;
   e[0] = h.x();
   e[1] = h.y();
   e[2] = h.z();
@@ -337,12 +340,11 @@ void PicosatRig::fillSignals(const Measured& m, const double* actuators, double*
   e[4] = steer_.singularValues[2];
   e[5] = steer_.detAAT;
   // The tracked search: the same point as index_.nearest(h), without a ring search every tick.
-  const NearestSingularPoint near = index_.nearest(h, nearestTracker_);
+  const NearestSingularPoint near = index_->nearest(h, nearestTracker_);
   e[6] = near.distance;
-  if (!index_.empty()) {
-    const EnvelopePoint& p = index_.point(near.index);
-    e[7] = static_cast<double>(p.cls);
-    e[8] = static_cast<double>(p.kind);
+  if (!index_->empty()) {
+    e[7] = static_cast<double>(near.cls);
+    e[8] = static_cast<double>(near.kind);
   } else {
     e[7] = e[8] = -1.0;
   }

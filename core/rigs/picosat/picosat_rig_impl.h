@@ -4,6 +4,7 @@
 // Exposed for tests and benchmarks that drive the rig by hand. Thread: see core/rig/rig.h.
 
 #include <array>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -42,8 +43,9 @@ class PicosatRig final : public RigBase {
   /// zero would send the masses to their nominal points, moving the centre of mass).
   void linkLostCommands(double* actuators) const noexcept override;
 
-  /// The envelope sampled at configure (cmg.beta_deg, cmg.h, envelope.resolution).
-  const Envelope& envelope() const { return envelope_; }
+  /// The singular points sampled at configure (cmg.beta_deg, cmg.h, envelope.resolution),
+  /// indexed for sing_dist; its summary() is the envelope's. Valid until the next configure.
+  const SingularPointIndex& singularIndex() const { return *index_; }
   const Eigen::Quaterniond& target() const { return target_; }
   /// Gimbal-side angle of one encoder count used by gimbal_position, rad.
   double countAngle() const { return countAngle_; }
@@ -59,7 +61,9 @@ class PicosatRig final : public RigBase {
   Measured measure(const double* sensors) const noexcept;
   /// CMG cluster momentum (rotors + gimbal spin) from the measured gimbal angles and rates.
   Eigen::Vector3d clusterMomentum(const Measured& m) const noexcept;
-  void fillSignals(const Measured& m, const double* actuators, double* signals) noexcept;
+  /// `hCmg` = Σ h_i ĥ_i(δ) of the measured angles (rotors only), computed once per tick.
+  void fillSignals(const Measured& m, const Eigen::Vector3d& hCmg, const double* actuators,
+                   double* signals) noexcept;
   std::int64_t counts(double angle) const noexcept;
 
   std::vector<ParamTarget> bindings_;
@@ -67,8 +71,8 @@ class PicosatRig final : public RigBase {
   SteeringLaw steering_;
   AttitudeController attitude_;
   PyramidGeometry geometry_;
-  Envelope envelope_;
-  SingularPointIndex index_;
+  // Shared with other rigs of the process built with the same β, h, resolution (a sweep).
+  std::shared_ptr<const SingularPointIndex> index_;
   NearestSingularTracker nearestTracker_;  // candidates near the last full search (sing_dist)
   std::size_t mode_ = kHold;
   Eigen::Quaterniond target_ = Eigen::Quaterniond::Identity();

@@ -121,6 +121,7 @@ void PicosatSimDevice::configure(const ParameterRegistry& params, double control
   halfStroke_ = 0.5 * ambsConfigFrom(params).stroke;
   initial_ = plant_.restState(Vector4::Zero());
   x_ = initial_;
+  termsValid_ = false;
   t_ = 0.0;
   resetTicks();
   configured_ = true;
@@ -175,8 +176,9 @@ void PicosatSimDevice::activate() {
   // The masses' servos hold them where they start.
   plant_.setMassTargets(Eigen::Vector3d(x_[PicosatPlant::kAmbs], x_[PicosatPlant::kAmbs + 1],
                                         x_[PicosatPlant::kAmbs + 2]));
-  State dx;
-  plant_.derivative(x_, dx, t_, &outputs_);
+  plant_.stateTerms(x_, terms_);
+  termsValid_ = true;
+  plant_.derivative(x_, terms_, k1_, t_, &outputs_);
   // The sensor-noise stream restarts with every run (seed + a fixed offset, so it is not the
   // stream the encoder phases were drawn from).
   rng_.seed(seed_ + 0x9e3779b97f4a7c15ULL);
@@ -227,14 +229,38 @@ void PicosatSimDevice::write(double /*t*/, const double* actuators) noexcept {
 
 void PicosatSimDevice::advance(double dt) noexcept {
   if (!(dt > 0.0)) return;
-  const PicosatPlant* plant = &plant_;
-  auto system = [plant](const State& x, State& dxdt, double t) { plant->derivative(x, dxdt, t); };
-  integrate(system, dt, substepsOf(dt, maxStep_), [](State& x) { PicosatPlant::normalise(x); });
-  State dx;
-  plant_.derivative(x_, dx, t_, &outputs_);
+  // Classic RK4 with the arithmetic of Boost.Odeint's runge_kutta4 (the same stage states and
+  // the same weighted sum, term by term), written out so that the first stage reuses the state
+  // terms of the outputs evaluation that ended the previous period: the same state, only the
+  // commands differ (see PicosatPlant::StateTerms).
+  const int n = substepsOf(dt, maxStep_);
+  const double h = dt / n;
+  const double dh = h / 2.0, dt6 = h / 6.0, dt3 = h / 3.0;
+  // Element-wise vector expressions (packed SSE2 with a scalar tail for the odd size): the same
+  // IEEE operation per element as odeint's loops, x + a k (1·x is x), summed left to right.
+  using Vec = Eigen::Map<Eigen::Matrix<double, PicosatPlant::kStateSize, 1>>;
+  Vec x(x_.data()), xs(xs_.data()), k1(k1_.data()), k2(k2_.data()), k3(k3_.data()), k4(k4_.data());
+  for (int step = 0; step < n; ++step) {
+    if (!termsValid_) plant_.stateTerms(x_, terms_);
+    plant_.derivative(x_, terms_, k1_, t_);
+    xs = x + dh * k1;
+    plant_.derivative(xs_, k2_, t_ + dh);
+    xs = x + dh * k2;
+    plant_.derivative(xs_, k3_, t_ + dh);
+    xs = x + h * k3;
+    plant_.derivative(xs_, k4_, t_ + h);
+    x = x + dt6 * k1 + dt3 * k2 + dt3 * k3 + dt6 * k4;
+    t_ += h;
+    PicosatPlant::normalise(x_);
+    termsValid_ = false;
+  }
+  plant_.stateTerms(x_, terms_);
+  termsValid_ = true;
+  plant_.derivative(x_, terms_, k1_, t_, &outputs_);
 }
 
 void PicosatSimDevice::onParameter(std::size_t index, double value) noexcept {
+  termsValid_ = false;  // the state terms depend on the plant parameters
   if (servo_) servo_->onParameter(index, value);
   if (index < bindings_.size()) {
     applyParameter(bindings_[index], value, &plant_.mutableParams(), nullptr, nullptr);
@@ -246,6 +272,7 @@ bool PicosatSimDevice::syncToMeasurement(const double* sensors) noexcept {
     if (!std::isfinite(sensors[i])) return false;
   }
   for (std::size_t i = 0; i < kSensors; ++i) x_[kSensorState[i]] = sensors[i];
+  termsValid_ = false;
   if (servo_) {
     for (std::size_t u = 0; u < 4; ++u)
       servo_->initialInternal(u, sensors[7 + u],
@@ -284,7 +311,9 @@ void PicosatSimDevice::describeSignals(SignalLayout& l) const {
 }
 
 void PicosatSimDevice::fillSignals(double* out) const noexcept {
-  const Eigen::Vector3d hi = plant_.inertialMomentum(x_);
+  // The terms of x_ from the outputs evaluation (no second sincos per gimbal), when current.
+  const Eigen::Vector3d hi =
+      termsValid_ ? plant_.inertialMomentum(x_, terms_) : plant_.inertialMomentum(x_);
   for (int a = 0; a < 3; ++a) {
     out[a] = hi[a];
     out[3 + a] = outputs_.clusterTorque[a];

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// The simulated twin of the picosat bench: PicosatPlant integrated with Boost.Odeint
-// (runge_kutta4, fixed sub-steps of at most plant.max_step inside each control period), driven by
+// The simulated twin of the picosat bench: PicosatPlant integrated by the classic RK4 (the
+// arithmetic of Boost.Odeint's runge_kutta4, fixed sub-steps of at most plant.max_step inside
+// each control period), driven by
 // the gimbal servo chosen by plant.gimbal_model (ideal rate servo, or the DC-motor drive when the
 // drive library is built in).
 //
@@ -69,6 +70,11 @@ class PicosatSimDevice final : public OdeSimDevice<PicosatPlant::State> {
   std::unique_ptr<GimbalServo> servo_;
   std::vector<ParamTarget> bindings_;
   PicosatPlant::Outputs outputs_;
+  // The state terms of x_ (valid while x_ and the plant parameters are those they were computed
+  // for), and the RK4 stages (members: the control thread does not allocate).
+  PicosatPlant::StateTerms terms_;
+  bool termsValid_ = false;
+  PicosatPlant::State k1_{}, k2_{}, k3_{}, k4_{}, xs_{};
   double maxStep_ = 1e-3;
   double halfStroke_ = 0.05;              // m
   double encoderAngle_ = 0.0;             // rad per gimbal count (motor model), 0: not quantised

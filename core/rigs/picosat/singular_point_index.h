@@ -17,6 +17,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -26,8 +27,11 @@
 namespace cmg::core::picosat {
 
 struct NearestSingularPoint {
-  std::size_t index = 0;  ///< into the envelope's points
+  std::size_t index = 0;  ///< into the envelope's points (stream order)
   double distance = 0.0;  ///< |H − point|, N·m·s (infinity when the index is empty)
+  SurfaceKind kind = SurfaceKind::External;     ///< of that point (meaningless when empty)
+  SingularClass cls = SingularClass::Elliptic;  ///< of that point
+  std::uint8_t signs = 0;                       ///< of that point (EnvelopePoint::signs)
 };
 
 class NearestSingularTracker;
@@ -36,8 +40,11 @@ class SingularPointIndex {
  public:
   SingularPointIndex() = default;
   /// Indexes the points of `envelope` that pass the filter: internal only when
-  /// `internalOnly`, else every point.
+  /// `internalOnly`, else every point. Keeps no reference to `envelope`.
   void build(const Envelope& envelope, bool internalOnly = false);
+  /// The same index as build(computeEnvelope(beta, h, resolution), internalOnly), built from
+  /// the stream: no Envelope (56 bytes a point) is ever held. Throws as computeEnvelope.
+  void build(double beta, double h, std::size_t resolution, bool internalOnly = false);
 
   bool empty() const { return points_.empty(); }
   std::size_t size() const { return points_.size(); }
@@ -47,22 +54,42 @@ class SingularPointIndex {
   /// its last full search. Never allocates (the tracker was reset() against this index).
   NearestSingularPoint nearest(const Eigen::Vector3d& h,
                                NearestSingularTracker& tracker) const noexcept;
-  /// Point `i` of the original envelope as given to build().
-  const EnvelopePoint& point(std::size_t envelopeIndex) const { return source_[envelopeIndex]; }
   /// Edge of a grid cell, N·m·s.
   double cellSize() const { return cell_; }
+  /// Summary of the envelope the index was built from (zero before a build).
+  const EnvelopeSummary& summary() const { return summary_; }
 
  private:
+  // What an indexed point keeps besides its position: kind (bit 0), class (bits 1–2), signs
+  // (bits 3–6) — the envelope point's 56 bytes are not copied.
+  static std::uint8_t pack(const EnvelopePoint& p) noexcept {
+    return static_cast<std::uint8_t>(static_cast<unsigned>(p.kind) |
+                                     (static_cast<unsigned>(p.cls) << 1) |
+                                     (static_cast<unsigned>(p.signs & 15u) << 3));
+  }
+  NearestSingularPoint answer(std::uint32_t packed, double d2) const noexcept;
+  // Grids points_, meta_, original_ (filled in envelope order, within the box lo..hi) by cell,
+  // keeping envelope order within each cell.
+  void sortByCell(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi);
   void refresh(const Eigen::Vector3d& h, NearestSingularTracker& tracker) const noexcept;
 
-  std::vector<EnvelopePoint> source_;     // copy of the envelope points (kind, class, signs)
-  std::vector<Eigen::Vector3d> points_;   // indexed positions, grouped by cell
-  std::vector<std::uint32_t> original_;   // envelope index of points_[k]
+  std::vector<Eigen::Vector3d> points_;  // indexed positions, grouped by cell
+  std::vector<std::uint32_t> original_;  // envelope index of points_[k]
+  std::vector<std::uint8_t> meta_;       // pack() of points_[k]
+  EnvelopeSummary summary_;
   std::vector<std::uint32_t> cellStart_;  // CSR: cell c holds points_[cellStart_[c] .. [c+1])
   Eigen::Vector3d lo_ = Eigen::Vector3d::Zero();
   double cell_ = 1.0;
   int n_ = 1;  // cells per axis
 };
+
+/// The index of every point of computeEnvelope(beta, h, resolution), shared: the process keeps
+/// the last few it built (keyed by the exact values), so the runs of a sweep with the same
+/// cmg.beta_deg, cmg.h and envelope.resolution build it once. The index is immutable; hold the
+/// pointer as long as it is used. Thread: any owning thread (allocates; a mutex), never the
+/// control thread. Throws as computeEnvelope.
+std::shared_ptr<const SingularPointIndex> sharedSingularPointIndex(double beta, double h,
+                                                                   std::size_t resolution);
 
 /// Caller-owned candidate cache for SingularPointIndex::nearest(h, tracker).
 class NearestSingularTracker {
@@ -80,7 +107,9 @@ class NearestSingularTracker {
     double d2;             // squared distance to centre_ (heap key while gathering)
     std::uint32_t packed;  // index into the index's points_
   };
-  std::vector<Candidate> candidates_;
+  std::vector<Candidate> candidates_;       // by distance to centre_, ascending, after a refresh
+  std::vector<Eigen::Vector3d> positions_;  // of candidates_[k] (no lookup into the index)
+  std::vector<double> radius_;              // |positions_[k] − centre_|
   std::size_t count_ = 0;
   Eigen::Vector3d centre_ = Eigen::Vector3d::Zero();
   double reach2_ = -1.0;  // valid while |h − centre_|² < reach2_ (negative: invalid)

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "core/rigs/picosat/steering_law.h"
 
+#include <algorithm>
 #include <cmath>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
 namespace cmg::core::picosat {
@@ -52,6 +52,60 @@ double sdaBlend(const SteeringParams& p, double s2) noexcept {
   return x * x * (3.0 - 2.0 * x);
 }
 
+// Eigen-decomposition of a symmetric 3×3 matrix by cyclic Jacobi rotations: eigenvalues
+// ascending in `ev`, orthonormal eigenvectors as the columns of `v`. A quarter of the cost of
+// the general SelfAdjointEigenSolver (tridiagonalisation, implicit QL) for the same accuracy:
+// every rotation is orthogonal to rounding, so V stays orthonormal and the eigenvalues carry an
+// absolute error of a few ulp of ‖M‖ (closed-form cubic solutions lose far more near repeated
+// eigenvalues, which δ = 0 has). A 3×3 converges quadratically: 3–5 sweeps.
+void symmetricEigen3(const Eigen::Matrix3d& m, Eigen::Vector3d& ev, Eigen::Matrix3d& v) noexcept {
+  double a[3][3] = {
+      {m(0, 0), m(0, 1), m(0, 2)}, {m(0, 1), m(1, 1), m(1, 2)}, {m(0, 2), m(1, 2), m(2, 2)}};
+  double w[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  constexpr int kPairs[3][3] = {{0, 1, 2}, {0, 2, 1}, {1, 2, 0}};  // p, q and the third index
+  for (int sweep = 0; sweep < 32; ++sweep) {
+    const double off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
+    const double diag = a[0][0] * a[0][0] + a[1][1] * a[1][1] + a[2][2] * a[2][2];
+    if (!(off > 1e-34 * diag)) break;  // off-diagonal below 1e-17 ‖M‖: converged (or zero)
+    for (const auto& pq : kPairs) {
+      const int p = pq[0], q = pq[1], r = pq[2];
+      const double apq = a[p][q];
+      if (apq == 0.0) continue;
+      // The rotation that zeroes a[p][q], its smaller angle (Rutishauser's formulas).
+      const double theta = (a[q][q] - a[p][p]) / (2.0 * apq);
+      const double t =
+          std::isfinite(theta * theta)
+              ? std::copysign(1.0, theta) / (std::abs(theta) + std::sqrt(theta * theta + 1.0))
+              : 0.5 / theta;
+      const double c = 1.0 / std::sqrt(t * t + 1.0), s = t * c;
+      a[p][p] -= t * apq;
+      a[q][q] += t * apq;
+      a[p][q] = a[q][p] = 0.0;
+      const double arp = a[r][p], arq = a[r][q];
+      a[r][p] = a[p][r] = c * arp - s * arq;
+      a[r][q] = a[q][r] = s * arp + c * arq;
+      for (auto& row : w) {
+        const double vp = row[p], vq = row[q];
+        row[p] = c * vp - s * vq;
+        row[q] = s * vp + c * vq;
+      }
+    }
+  }
+  // Ascending order (three compares), columns following their eigenvalues.
+  int order[3] = {0, 1, 2};
+  auto swapIf = [&](int i, int j) {
+    if (a[order[j]][order[j]] < a[order[i]][order[i]]) std::swap(order[i], order[j]);
+  };
+  swapIf(0, 1);
+  swapIf(1, 2);
+  swapIf(0, 1);
+  for (int k = 0; k < 3; ++k) {
+    const int c = order[k];
+    ev[k] = a[c][c];
+    v.col(k) << w[0][c], w[1][c], w[2][c];
+  }
+}
+
 }  // namespace
 
 void SteeringLaw::compute(const Matrix34& a, const Eigen::Vector3d& b, double t,
@@ -60,10 +114,10 @@ void SteeringLaw::compute(const Matrix34& a, const Eigen::Vector3d& b, double t,
   const Eigen::Matrix3d aat = a * a.transpose();
   // The SVD of Ā through the eigen-decomposition of ĀĀᵀ = U Σ² Uᵀ: V Σ⁻¹ = Āᵀ U Σ⁻², so every
   // law below is Āᵀ U diag(f(σ²)) Uᵀ b̄ and needs no 4×4 V. Fixed-size solver: no allocation.
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-  eig.compute(aat);
-  const Eigen::Vector3d ev = eig.eigenvalues().cwiseMax(0.0);  // ascending σ3², σ2², σ1²
-  const Eigen::Matrix3d& u = eig.eigenvectors();
+  Eigen::Vector3d ev;
+  Eigen::Matrix3d u;
+  symmetricEigen3(aat, ev, u);
+  ev = ev.cwiseMax(0.0);  // ascending σ3², σ2², σ1²
   out.singularValues << std::sqrt(ev[2]), std::sqrt(ev[1]), std::sqrt(ev[0]);
   out.weakestDirection = u.col(0);
   out.detAAT = ev[0] * ev[1] * ev[2];

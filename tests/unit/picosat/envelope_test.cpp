@@ -157,8 +157,11 @@ TEST(PicosatEnvelope, NearestPointMatchesBruteForce) {
   SingularPointIndex internal;
   internal.build(env, true);
   EXPECT_LT(internal.size(), env.points.size());
-  EXPECT_EQ(internal.point(internal.nearest(Eigen::Vector3d(0.1, 0.2, 0.3)).index).kind,
-            SurfaceKind::Internal);
+  const NearestSingularPoint in = internal.nearest(Eigen::Vector3d(0.1, 0.2, 0.3));
+  EXPECT_EQ(in.kind, SurfaceKind::Internal);
+  EXPECT_EQ(env.points[in.index].kind, SurfaceKind::Internal);
+  EXPECT_EQ(in.cls, env.points[in.index].cls);
+  EXPECT_EQ(in.signs, env.points[in.index].signs);
 }
 
 }  // namespace
