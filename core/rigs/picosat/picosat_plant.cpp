@@ -70,6 +70,10 @@ void inertiaAndRate(const PlantParams& p, const double* s, const double* sd, Eig
   if (jdot) jdot->setZero();
   const double m = p.ambsMass;
   if (m == 0.0) return;
+  // Masses resting at their nominal points (every preset but the AMBS ones): each term below is
+  // an exact zero (p = p0, a = 0, ṡ = 0), so J = J0 and J̇ = 0 bit for bit.
+  if (s[0] == 0.0 && s[1] == 0.0 && s[2] == 0.0 && sd[0] == 0.0 && sd[1] == 0.0 && sd[2] == 0.0)
+    return;
   double j00 = j(0, 0), j11 = j(1, 1), j22 = j(2, 2), j01 = 0.0, j02 = 0.0, j12 = 0.0;
   double r00 = 0.0, r11 = 0.0, r22 = 0.0, r01 = 0.0, r02 = 0.0, r12 = 0.0;
   for (int k = 0; k < 3; ++k) {

@@ -94,7 +94,9 @@ void expectSameIndex(const Envelope& env, std::size_t resolution, bool internalO
     EXPECT_EQ(b.cls, p.cls);
     EXPECT_EQ(b.signs, p.signs);
     EXPECT_EQ(b.distance, (p.momentum - q).norm());
-    if (internalOnly) EXPECT_EQ(b.kind, SurfaceKind::Internal);
+    if (internalOnly) {
+      EXPECT_EQ(b.kind, SurfaceKind::Internal);
+    }
   }
 }
 
