@@ -130,18 +130,6 @@ bool prepare(const PyramidGeometry& geo, const Eigen::Vector3d& u, DirectionData
   return true;
 }
 
-SingularClass classifySigns(const DirectionData& d, std::uint8_t signs) {
-  if (!d.haveNull) return SingularClass::Degenerate;
-  double q11 = 0, q12 = 0, q22 = 0;
-  for (int i = 0; i < 4; ++i) {
-    const double e = (signs & (1u << i)) ? 1.0 : -1.0;
-    q11 += e * d.m[i][0];
-    q12 += e * d.m[i][1];
-    q22 += e * d.m[i][2];
-  }
-  return classifyQ(q11, q12, q22);
-}
-
 // Direction k of the sampled set, 0 <= k < resolution + 14: the Fibonacci lattice first, then
 // the six coordinate axes, then ±g_i. Computed by index so that a stream of any resolution needs
 // no table of directions.
@@ -216,6 +204,27 @@ EnvelopeSummary sampleEnvelope(double beta, double h, std::size_t resolution, Bl
       s123[m] = (m & 4u) ? Eigen::Vector3d(s12[m & 3u] + d.p.col(2))
                          : Eigen::Vector3d(s12[m & 3u] - d.p.col(2));
     }
+    // Q_ε = Σ ε_i n_i r_i r_iᵀ for the 16 sign sets (prepare() above), its definiteness the
+    // point's class; the sums shared the same way (in unit order from zero, as a loop would).
+    double q12s[4][3], q123[8][3], q[16][3];
+    if (d.haveNull) {
+      for (unsigned m = 0; m < 4; ++m) {
+        for (int c = 0; c < 3; ++c) {
+          const double a = (m & 1u) ? 0.0 + d.m[0][c] : 0.0 - d.m[0][c];
+          q12s[m][c] = (m & 2u) ? a + d.m[1][c] : a - d.m[1][c];
+        }
+      }
+      for (unsigned m = 0; m < 8; ++m) {
+        for (int c = 0; c < 3; ++c) {
+          q123[m][c] = (m & 4u) ? q12s[m & 3u][c] + d.m[2][c] : q12s[m & 3u][c] - d.m[2][c];
+        }
+      }
+      for (unsigned m = 0; m < 16; ++m) {
+        for (int c = 0; c < 3; ++c) {
+          q[m][c] = (m & 8u) ? q123[m & 7u][c] + d.m[3][c] : q123[m & 7u][c] - d.m[3][c];
+        }
+      }
+    }
     for (unsigned signs = 0; signs < 16; ++signs) {
       EnvelopePoint& pt = block[signs];
       const Eigen::Vector3d hsum = (signs & 8u) ? Eigen::Vector3d(s123[signs & 7u] + d.p.col(3))
@@ -225,7 +234,8 @@ EnvelopeSummary sampleEnvelope(double beta, double h, std::size_t resolution, Bl
       pt.signs = static_cast<std::uint8_t>(signs);
       const bool external = signs == 0 || signs == 15;
       pt.kind = external ? SurfaceKind::External : SurfaceKind::Internal;
-      pt.cls = classifySigns(d, pt.signs);
+      pt.cls =
+          d.haveNull ? classifyQ(q[signs][0], q[signs][1], q[signs][2]) : SingularClass::Degenerate;
       if (external) {
         for (int a = 0; a < 3; ++a) {
           s.maxAlong[2 * a] = std::max(s.maxAlong[2 * a], hsum[a]);
