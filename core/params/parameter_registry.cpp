@@ -284,9 +284,10 @@ ParameterRegistry ParameterRegistry::fromRigText(const std::string& text, const 
 
 ParameterRegistry ParameterRegistry::fromRigJson(const nlohmann::json& root,
                                                  const std::string& text, const std::string& path) {
-  const JsonLocator where(text);
+  // The positions of the values are only needed for an error message: scanned then, not for
+  // every rig file read (the scan and its map were a quarter of a gyrobike run's set-up).
   auto fail = [&](const std::string& pointer, const std::string& msg) -> InputError {
-    return InputError(where.where(path, pointer) + ": " + msg);
+    return InputError(JsonLocator(text).where(path, pointer) + ": " + msg);
   };
   if (!root.is_object()) throw fail("", "a rig file must be a JSON object");
   ParameterRegistry reg;
