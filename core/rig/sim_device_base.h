@@ -125,12 +125,29 @@ class OdeSimDevice : public SimDeviceBase {
     integrate(system, dt, n, [](State&) noexcept {});
   }
 
+  /// As integrate(), with the first stage of each step given by `firstStage(x, dxdt, t)`: the
+  /// same derivative as `system`'s at x, evaluated the caller's cheaper way (e.g. from terms it
+  /// kept of x). odeint's do_step overload that takes dxdt at x, so the arithmetic is the
+  /// stepper's own.
+  template <class System, class FirstStage, class AfterStep>
+  void integrateFromFirstStage(System&& system, FirstStage&& firstStage, double dt, int n,
+                               AfterStep&& afterStep) noexcept {
+    const double h = dt / n;
+    for (int k = 0; k < n; ++k) {
+      firstStage(x_, dxdt_, t_);
+      stepper_.do_step(system, x_, dxdt_, t_, h);
+      t_ += h;
+      afterStep(x_);
+    }
+  }
+
   State initial_{};  ///< where activate() starts the plant (setInitial fills it)
   State x_{};        ///< plant state
   double t_ = 0.0;   ///< simulated time, s
 
  private:
   boost::numeric::odeint::runge_kutta4<State> stepper_;
+  State dxdt_{};  // integrateFromFirstStage's first stage
 };
 
 }  // namespace cmg::core

@@ -178,7 +178,7 @@ void PicosatSimDevice::activate() {
                                         x_[PicosatPlant::kAmbs + 2]));
   plant_.stateTerms(x_, terms_);
   termsValid_ = true;
-  plant_.derivative(x_, terms_, k1_, t_, &outputs_);
+  plant_.derivative(x_, terms_, outputsDxdt_, t_, &outputs_);
   // The sensor-noise stream restarts with every run (seed + a fixed offset, so it is not the
   // stream the encoder phases were drawn from).
   rng_.seed(seed_ + 0x9e3779b97f4a7c15ULL);
@@ -229,34 +229,22 @@ void PicosatSimDevice::write(double /*t*/, const double* actuators) noexcept {
 
 void PicosatSimDevice::advance(double dt) noexcept {
   if (!(dt > 0.0)) return;
-  // Classic RK4 with the arithmetic of Boost.Odeint's runge_kutta4 (the same stage states and
-  // the same weighted sum, term by term), written out so that the first stage reuses the state
-  // terms of the outputs evaluation that ended the previous period: the same state, only the
-  // commands differ (see PicosatPlant::StateTerms).
-  const int n = substepsOf(dt, maxStep_);
-  const double h = dt / n;
-  const double dh = h / 2.0, dt6 = h / 6.0, dt3 = h / 3.0;
-  // Element-wise vector expressions (packed SSE2 with a scalar tail for the odd size): the same
-  // IEEE operation per element as odeint's loops, x + a k (1·x is x), summed left to right.
-  using Vec = Eigen::Map<Eigen::Matrix<double, PicosatPlant::kStateSize, 1>>;
-  Vec x(x_.data()), xs(xs_.data()), k1(k1_.data()), k2(k2_.data()), k3(k3_.data()), k4(k4_.data());
-  for (int step = 0; step < n; ++step) {
-    if (!termsValid_) plant_.stateTerms(x_, terms_);
-    plant_.derivative(x_, terms_, k1_, t_);
-    xs = x + dh * k1;
-    plant_.derivative(xs_, k2_, t_ + dh);
-    xs = x + dh * k2;
-    plant_.derivative(xs_, k3_, t_ + dh);
-    xs = x + h * k3;
-    plant_.derivative(xs_, k4_, t_ + h);
-    x = x + dt6 * k1 + dt3 * k2 + dt3 * k3 + dt6 * k4;
-    t_ += h;
-    PicosatPlant::normalise(x_);
+  // Boost.Odeint's runge_kutta4, its first stage from the state terms (PicosatPlant::StateTerms)
+  // kept of x_: after the outputs evaluation that ended the previous period they are x_'s, only
+  // the commands differ, so the first step of a period needs no sincos per gimbal.
+  const PicosatPlant* plant = &plant_;
+  auto system = [plant](const State& x, State& dxdt, double t) { plant->derivative(x, dxdt, t); };
+  auto firstStage = [this](const State& x, State& dxdt, double t) {
+    if (!termsValid_) plant_.stateTerms(x, terms_);
+    plant_.derivative(x, terms_, dxdt, t);
+  };
+  integrateFromFirstStage(system, firstStage, dt, substepsOf(dt, maxStep_), [this](State& x) {
+    PicosatPlant::normalise(x);
     termsValid_ = false;
-  }
+  });
   plant_.stateTerms(x_, terms_);
   termsValid_ = true;
-  plant_.derivative(x_, terms_, k1_, t_, &outputs_);
+  plant_.derivative(x_, terms_, outputsDxdt_, t_, &outputs_);
 }
 
 void PicosatSimDevice::onParameter(std::size_t index, double value) noexcept {

@@ -71,10 +71,10 @@ class PicosatSimDevice final : public OdeSimDevice<PicosatPlant::State> {
   std::vector<ParamTarget> bindings_;
   PicosatPlant::Outputs outputs_;
   // The state terms of x_ (valid while x_ and the plant parameters are those they were computed
-  // for), and the RK4 stages (members: the control thread does not allocate).
+  // for; members: the control thread does not allocate).
   PicosatPlant::StateTerms terms_;
   bool termsValid_ = false;
-  PicosatPlant::State k1_{}, k2_{}, k3_{}, k4_{}, xs_{};
+  PicosatPlant::State outputsDxdt_{};  // the outputs evaluation's derivative (unused)
   double maxStep_ = 1e-3;
   double halfStroke_ = 0.05;              // m
   double encoderAngle_ = 0.0;             // rad per gimbal count (motor model), 0: not quantised
