@@ -8,6 +8,7 @@ add_library(cmg_cli STATIC
   cli/params_command.cpp
   cli/runs_command.cpp
   cli/sweep_command.cpp
+  cli/plan_command.cpp
 )
 target_include_directories(cmg_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cmg_cli PUBLIC cmg_sweep cmg_session cmg_rigs cmg_core CLI11::CLI11)

@@ -16,6 +16,7 @@
 #include "app/cli/ambs_size_command.h"
 #endif
 #include "app/cli/params_command.h"
+#include "app/cli/plan_command.h"
 #include "app/cli/run_command.h"
 #include "app/cli/runs_command.h"
 #include "app/cli/steer_command.h"
@@ -57,6 +58,7 @@ int main(int argc, char** argv) {
   cmg::app::addSteerCommand(app, context);
   cmg::app::addIdentCommand(app, context);
   cmg::app::addSweepCommand(app, context);
+  cmg::app::addPlanCommand(app, context);
 #ifdef CMGLAB_HAVE_DEVICES
   cmg::app::addDevicesCommand(app, context);
 #endif

@@ -21,6 +21,7 @@ add_library(cmg_widgets STATIC
   envelope_view.cpp
   envelope_panel.cpp
   runs_panel.cpp
+  plan_table.cpp
 )
 set_target_properties(cmg_widgets PROPERTIES AUTOMOC ON)
 target_include_directories(cmg_widgets PUBLIC ${PROJECT_SOURCE_DIR})

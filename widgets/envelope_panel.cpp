@@ -47,7 +47,8 @@ EnvelopePanel::EnvelopePanel(QWidget* parent) : QWidget(parent) {
                   swatch(surfaceColor(SurfaceClass::Elliptic), tr("internal, elliptic")),
                   swatch(surfaceColor(SurfaceClass::Hyperbolic), tr("internal, hyperbolic")),
                   swatch(momentumColor(), tr("H (arrow from the origin)")),
-                  swatch(trailColor(), tr("H trail (10 s)"))}
+                  swatch(trailColor(), tr("H trail (10 s)")),
+                  swatch(QColor(213, 94, 0), tr("planned H path (■ closest approach)"))}
           .join(QStringLiteral("&nbsp;&nbsp; ")));
   auto* holder = new QWidget(this);
   stack_ = new QStackedLayout(holder);
@@ -58,6 +59,11 @@ EnvelopePanel::EnvelopePanel(QWidget* parent) : QWidget(parent) {
   box->addWidget(legend_);
   box->addWidget(holder, 1);
   box->addWidget(numbers_);
+  plan_ = new QLabel(this);
+  plan_->setObjectName("envelopePlan");
+  plan_->setWordWrap(true);
+  plan_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  box->addWidget(plan_);
 }
 
 void EnvelopePanel::showEvent(QShowEvent* event) {
@@ -71,6 +77,7 @@ void EnvelopePanel::buildView() {
   stack_->setCurrentWidget(view_);
   if (!points_.empty()) view_->setSurfaces(points_, range_);
   view_->setMomentum(h_, trail_);
+  view_->setPlannedPath(planned_, closest_);
 }
 
 void EnvelopePanel::setSurfaces(const std::vector<EnvelopePoint>& points, float range,
@@ -116,6 +123,31 @@ void EnvelopePanel::setMomentum(const QVector3D& h, const std::vector<QVector3D>
          "distance to the nearest singular surface d = %6 N·m·s")
           .arg(num(h.x()), num(h.y()), num(h.z()), num(h.length()), num(measure), num(distance)));
   if (view_) view_->setMomentum(h_, trail_);
+}
+
+void EnvelopePanel::setPlannedPath(const std::vector<QVector3D>& path, double minMargin,
+                                   const QVector3D& closest, double closestTime,
+                                   const QString& text) {
+  planned_ = path;
+  closest_ = closest;
+  if (path.empty()) {
+    plan_->setText(text);
+  } else {
+    plan_->setText(tr("planned path: %1 points, least margin to a singular surface %2 N·m·s at "
+                      "t = %3 s, H = (%4, %5, %6) N·m·s")
+                       .arg(path.size())
+                       .arg(minMargin, 0, 'g', 3)
+                       .arg(closestTime, 0, 'f', 2)
+                       .arg(closest.x(), 0, 'g', 3)
+                       .arg(closest.y(), 0, 'g', 3)
+                       .arg(closest.z(), 0, 'g', 3) +
+                   (text.isEmpty() ? QString() : QStringLiteral(" — ") + text));
+  }
+  if (view_) view_->setPlannedPath(planned_, closest_);
+}
+
+QString EnvelopePanel::planText() const {
+  return plan_->text();
 }
 
 QString EnvelopePanel::numbersText() const {

@@ -46,6 +46,13 @@ class EnvelopePanel : public QWidget {
   /// surface (N*m*s; NaN when unknown).
   void setMomentum(const QVector3D& h, const std::vector<QVector3D>& trail, double measure,
                    double distance);
+  /// The planned momentum path of the loaded slew (N*m*s, oldest first), its least margin to a
+  /// singular surface (N*m*s) and where and when (s) that is; a line under the numbers says
+  /// it. An empty path clears it (`text` then says why, e.g. "computing…").
+  void setPlannedPath(const std::vector<QVector3D>& path, double minMargin,
+                      const QVector3D& closest, double closestTime, const QString& text = {});
+  std::size_t plannedPointCount() const { return planned_.size(); }
+  QString planText() const;
   std::size_t surfacePointCount() const { return points_.size(); }
   QString numbersText() const;
   QString legendText() const;
@@ -68,12 +75,15 @@ class EnvelopePanel : public QWidget {
   QLabel* numbers_;
   QLabel* caption_;
   QLabel* legend_;
+  QLabel* plan_;
   double measure_ = NAN, distance_ = NAN;
   int momentumUpdates_ = 0;
   std::vector<EnvelopePoint> points_;
   float range_ = 1.0f;
   QVector3D h_;
   std::vector<QVector3D> trail_;
+  std::vector<QVector3D> planned_;
+  QVector3D closest_;
 };
 
 }  // namespace cmg::widgets

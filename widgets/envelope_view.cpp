@@ -102,7 +102,14 @@ EnvelopeView::EnvelopeView(QWidget* parent) : QWidget(parent) {
   // H as an arrow from the origin: a shaft of small spheres and an arrow head at H.
   shaft_ = makeSeries(tr("H"), momentumColor(), 0.04f, QAbstract3DSeries::MeshSphere);
   head_ = makeSeries(tr("H now"), momentumColor(), 0.18f, QAbstract3DSeries::MeshArrow);
+  // The planned path: a dotted line of the plan's colour (as on the ECP base-space plot).
+  planned_ =
+      makeSeries(tr("planned H path"), QColor(213, 94, 0), 0.035f, QAbstract3DSeries::MeshSphere);
+  closest_ = makeSeries(tr("planned: closest to a singular surface"), QColor(213, 94, 0), 0.14f,
+                        QAbstract3DSeries::MeshCube);
   for (auto* s : series_) graph_->addSeries(s);
+  graph_->addSeries(planned_);
+  graph_->addSeries(closest_);
   graph_->addSeries(trail_);
   graph_->addSeries(shaft_);
   graph_->addSeries(head_);
@@ -139,7 +146,7 @@ void EnvelopeView::setSurfaces(const std::vector<EnvelopePoint>& points, float r
   const QString format =
       QStringLiteral("@seriesName: (@xLabel, @zLabel, @yLabel) %1").arg(unit_.text);
   for (auto* s : series_) s->setItemLabelFormat(format);
-  for (auto* s : {trail_, shaft_, head_}) s->setItemLabelFormat(format);
+  for (auto* s : {trail_, shaft_, head_, planned_, closest_}) s->setItemLabelFormat(format);
 }
 
 QString EnvelopeView::axisText(double value) const {
@@ -161,6 +168,16 @@ void EnvelopeView::setMomentum(const QVector3D& h, const std::vector<QVector3D>&
     item.setRotation(QQuaternion::rotationTo(QVector3D(0, 1, 0), toGraph(h).normalized()));
   head->append(item);
   head_->dataProxy()->resetArray(head);
+}
+
+void EnvelopeView::setPlannedPath(const std::vector<QVector3D>& path, const QVector3D& closest) {
+  planned_->dataProxy()->resetArray(toArray(path));
+  closest_->dataProxy()->resetArray(
+      toArray(path.empty() ? std::vector<QVector3D>{} : std::vector<QVector3D>{closest}));
+}
+
+std::size_t EnvelopeView::plannedPointCount() const {
+  return static_cast<std::size_t>(planned_->dataProxy()->itemCount());
 }
 
 std::size_t EnvelopeView::surfacePointCount() const {

@@ -70,6 +70,10 @@ class EnvelopeView : public QWidget {
   void setSurfaces(const std::vector<EnvelopePoint>& points, float range);
   /// The current momentum vector and its trail (oldest first, newest last).
   void setMomentum(const QVector3D& h, const std::vector<QVector3D>& trail);
+  /// The planned momentum path of the next slew (oldest first) and its closest approach to a
+  /// singular surface (drawn larger); an empty path clears both.
+  void setPlannedPath(const std::vector<QVector3D>& path, const QVector3D& closest);
+  std::size_t plannedPointCount() const;
   /// Points currently in the surface series (tests).
   std::size_t surfacePointCount() const;
   std::size_t trailPointCount() const;
@@ -88,6 +92,8 @@ class EnvelopeView : public QWidget {
   QtDataVisualization::QScatter3DSeries* trail_;
   QtDataVisualization::QScatter3DSeries* head_;
   QtDataVisualization::QScatter3DSeries* shaft_;
+  QtDataVisualization::QScatter3DSeries* planned_;
+  QtDataVisualization::QScatter3DSeries* closest_;
   MomentumUnit unit_;
   int decimals_ = 0;
 };

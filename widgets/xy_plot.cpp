@@ -77,6 +77,49 @@ void XyPlot::setReference(const QPolygonF& path, const QString& label) {
   refCurve_->setItemAttribute(QwtPlotItem::Legend, !path.isEmpty());
 }
 
+void XyPlot::setGuides(const QVector<Guide>& guides) {
+  if (guides == guides_) return;
+  for (QwtPlotCurve* c : guideCurves_) {
+    c->detach();
+    delete c;
+  }
+  guideCurves_.clear();
+  guides_ = guides;
+  static const Qt::PenStyle dashes[] = {Qt::DotLine, Qt::DashDotLine, Qt::DashDotDotLine};
+  for (int i = 0; i < guides.size(); ++i) {
+    auto* c = new QwtPlotCurve(guides[i].label);
+    // Colours after the plan's; below the trail so that the live point stays readable.
+    c->setPen(QPen(curveColor(5 + i), 2, dashes[i % 3]));
+    c->setSamples(guides[i].path);
+    c->setZ(trail_->z() - 2);
+    c->attach(this);
+    guideCurves_.push_back(c);
+  }
+  dirty_ = true;
+}
+
+void XyPlot::setAnnotations(const QVector<QPointF>& at, const QStringList& texts) {
+  if (at == annotationPoints_ && texts == annotationTexts_) return;
+  for (QwtPlotMarker* m : annotationMarkers_) {
+    m->detach();
+    delete m;
+  }
+  annotationMarkers_.clear();
+  annotationPoints_ = at;
+  annotationTexts_ = texts;
+  for (int i = 0; i < at.size() && i < texts.size(); ++i) {
+    auto* m = new QwtPlotMarker;
+    QwtText text(texts[i]);
+    text.setColor(QColor(213, 94, 0));  // the plan's colour
+    m->setLabel(text);
+    m->setLabelAlignment(Qt::AlignLeft | Qt::AlignTop);
+    m->setValue(at[i]);
+    m->attach(this);
+    annotationMarkers_.push_back(m);
+  }
+  dirty_ = true;
+}
+
 void XyPlot::setFixedRanges(double x0, double x1, double y0, double y1) {
   fixed_ = true;
   dirty_ = true;

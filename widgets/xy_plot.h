@@ -19,6 +19,7 @@
 #include <QPolygonF>
 #include <QString>
 #include <QStringList>
+#include <QVector>
 
 #include "core/signals/signal_layout.h"
 #include "widgets/telemetry_buffer.h"
@@ -52,6 +53,20 @@ class XyPlot : public QwtPlot {
   /// A dashed reference path (planned maneuver, region boundary); empty clears it.
   void setReference(const QPolygonF& path, const QString& label);
   QPolygonF reference() const { return reference_; }
+  /// Further labelled paths beside the reference (the gyrobike's stabilisable region and its
+  /// gimbal-rate saturation boundary), SI, each its own colour and dash, in the legend; an empty
+  /// list clears them. Like setReference(), handing over the same guides again does not replot.
+  struct Guide {
+    QPolygonF path;
+    QString label;
+    bool operator==(const Guide& o) const { return path == o.path && label == o.label; }
+  };
+  void setGuides(const QVector<Guide>& guides);
+  const QVector<Guide>& guides() const { return guides_; }
+  /// Text labels at points (SI), e.g. the predicted eta after each planned loop at its corner;
+  /// `at` and `texts` pair up; empty clears.
+  void setAnnotations(const QVector<QPointF>& at, const QStringList& texts);
+  const QStringList& annotations() const { return annotationTexts_; }
   /// Fixed axis ranges (SI); otherwise both axes autoscale to trail and reference.
   void setFixedRanges(double x0, double x1, double y0, double y1);
 
@@ -81,6 +96,11 @@ class XyPlot : public QwtPlot {
   QPolygonF reference_;
   QwtPlotCurve* trail_;
   QwtPlotCurve* refCurve_;
+  QVector<Guide> guides_;
+  std::vector<QwtPlotCurve*> guideCurves_;  // owned by the plot
+  QVector<QPointF> annotationPoints_;
+  QStringList annotationTexts_;
+  std::vector<QwtPlotMarker*> annotationMarkers_;  // owned by the plot
   QwtPlotMarker* head_;
   XySeries* series_ = nullptr;  // owned by trail_
   bool fixed_ = false;

@@ -12,6 +12,9 @@ add_library(cmg_gui STATIC
   window_layout.cpp
   help_dialogs.cpp
   rig_views.cpp
+  plan_preview.cpp
+  region_view.cpp
+  path_preview.cpp
   plot_presets.cpp
   envelope_feeder.cpp
   run_library.cpp
@@ -31,5 +34,7 @@ target_include_directories(cmg_gui PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cmg_gui PUBLIC cmg_widgets cmg_rigs cmg_core Qt5::Widgets)
 # The device dialog's port list (devices/transport/serial_ports.h).
 target_link_libraries(cmg_gui PRIVATE cmg_devices)
+# The planning previews' dry runs (core/session/dry_run.h, ecp_loop_plan.h, momentum_path_plan.h).
+target_link_libraries(cmg_gui PUBLIC cmg_session)
 # The Runs panel's "Report…" (core/report, Qt-free).
 target_link_libraries(cmg_gui PUBLIC cmg_report)

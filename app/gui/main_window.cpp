@@ -22,6 +22,9 @@
 
 #include "app/gui/connect_progress.h"
 #include "app/gui/envelope_feeder.h"
+#include "app/gui/path_preview.h"
+#include "app/gui/plan_preview.h"
+#include "app/gui/region_view.h"
 #include "app/gui/rig_views.h"
 #include "app/gui/run_controller.h"
 #include "app/gui/run_guard.h"
@@ -36,6 +39,7 @@
 #include "widgets/envelope_panel.h"
 #include "widgets/event_log.h"
 #include "widgets/parameter_panel.h"
+#include "widgets/plan_table.h"
 #include "widgets/plot_tabs.h"
 #include "widgets/runs_panel.h"
 #include "widgets/sequence_panel.h"
@@ -63,8 +67,12 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   log_ = new widgets::EventLog(this);
   envelope_ = new widgets::EnvelopePanel(this);
   runs_ = new widgets::RunsPanel(this);
+  plan_ = new widgets::PlanTable(this);
+  preview_ = new PlanPreview(run_, plots_, plan_, this);
+  path_ = new PathPreview(run_, envelope_, this);
   runs_->setRunsDir(run_->runsDir());
   feeder_ = std::make_unique<EnvelopeFeeder>(envelope_);
+  region_ = std::make_unique<RegionView>(run_, plots_);
 
   guard_ = std::make_unique<RunGuard>(run_, this);
   connecting_ = new ConnectProgress(run_, this);
@@ -74,6 +82,7 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   signalDock_ = addDock(tr("Signals"), "signalDock", signals_, Qt::LeftDockWidgetArea);
   logDock_ = addDock(tr("Event log"), "eventLogDock", log_, Qt::BottomDockWidgetArea);
   runsDock_ = addDock(tr("Runs"), "runsDock", runs_, Qt::BottomDockWidgetArea);
+  planDock_ = addDock(tr("Plan"), "planDock", plan_, Qt::BottomDockWidgetArea);
   envelope_->hide();  // shown as a plot tab for the picosat rig (openRig)
 
   // Toolbar: rig selector and device connection.
@@ -124,7 +133,9 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
       [this](std::size_t index, double value) { return run_->requestParameter(index, value); });
   connect(params_, &widgets::ParameterPanel::parameterApplied, this, [this] {
     if (run_->rig() == QLatin1String("picosat")) feeder_->update(*run_->parameters());
-    updatePlannedLoop();
+    preview_->refresh();
+    path_->refresh();
+    region_->update();
   });
   connect(run_, &RunController::parametersReplaced, this,
           [this] { params_->setRegistry(run_->parameters()); });
@@ -144,6 +155,7 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   connect(run_, &RunController::parameterApplied, this, [this](int, double) {
     params_->refreshValues();
     if (run_->rig() == QLatin1String("picosat")) feeder_->update(*run_->parameters());
+    region_->update();  // a live gain or wheel-speed edit moves the stabilisable region
   });
   connect(sequence_, &widgets::SequencePanel::openRequested, this, [this](const QString& path) {
     const QString error = openSequence(path);
@@ -237,7 +249,8 @@ void MainWindow::applyDefaultLayout() {
   const QList<QPair<QDockWidget*, Qt::DockWidgetArea>> places = {
       {safetyDock_, Qt::RightDockWidgetArea}, {sequenceDock_, Qt::RightDockWidgetArea},
       {paramDock_, Qt::LeftDockWidgetArea},   {signalDock_, Qt::LeftDockWidgetArea},
-      {logDock_, Qt::BottomDockWidgetArea},   {runsDock_, Qt::BottomDockWidgetArea}};
+      {logDock_, Qt::BottomDockWidgetArea},   {runsDock_, Qt::BottomDockWidgetArea},
+      {planDock_, Qt::BottomDockWidgetArea}};
   for (const auto& [dock, area] : places) {
     dock->setFloating(false);
     addDockWidget(area, dock, Qt::Vertical);
@@ -246,6 +259,7 @@ void MainWindow::applyDefaultLayout() {
   tabifyDockWidget(paramDock_, signalDock_);
   paramDock_->raise();
   tabifyDockWidget(logDock_, runsDock_);
+  tabifyDockWidget(runsDock_, planDock_);
   logDock_->raise();
   const DockSizes d = defaultDockSizes(size());
   resizeDocks({safetyDock_, sequenceDock_, paramDock_}, {d.rightWidth, d.rightWidth, d.leftWidth},
@@ -373,6 +387,9 @@ QString MainWindow::openSequence(const QString& path, bool keepTuned) {
   }
   sequence_->setSequence(run_->sequence());
   params_->refreshValues();
+  preview_->refresh();
+  path_->refresh();
+  if (run_->rig() == QLatin1String("ecp750")) planDock_->raise();  // the loops it will make
   onStatus();
   return {};
 }
@@ -403,34 +420,15 @@ void MainWindow::onArmed() {
   showTwinViews(plots_, run_->layout());
   sequence_->resetProgress();
   if (run_->rig() == QLatin1String("picosat")) feeder_->update(*run_->parameters());
-  updatePlannedLoop();
-}
-
-void MainWindow::updatePlannedLoop() {
-  widgets::XyPlot* base = plots_->xyPlot(PlotTitles::tr(kBaseSpaceTab));
-  if (!base || !run_->buffer()) return;
-  QPolygonF plan = ecpLivePlan(run_->layout(), *run_->buffer());
-  if (!plan.isEmpty()) {
-    base->setReference(plan, tr("plan (controller)"));
-    return;
-  }
-  // Before arming the loop: the rectangle that removes the η the run starts from.
-  double eta = NAN;
-  if (const core::Sequence* s = run_->sequence())
-    for (const auto& iv : s->initial)
-      if (iv.name == "q4" && iv.value.is_number()) eta = iv.value.get<double>();
-  const auto q4 = run_->layout().find("q4");
-  if (std::isnan(eta) && q4 && !run_->buffer()->empty())
-    eta = run_->buffer()->value(*q4, run_->buffer()->size() - 1);
-  if (std::isnan(eta)) eta = M_PI;
-  base->setReference(ecpPlannedLoop(*run_->parameters(), eta),
-                     tr("planned loop (η = %1 rad)").arg(eta, 0, 'f', 3));
+  preview_->armed();
+  path_->refresh();
+  region_->update();
 }
 
 void MainWindow::onFrame() {
   plots_->refresh();
   status_->update(*run_);
-  if (run_->rig() == QLatin1String("ecp750")) updatePlannedLoop();
+  preview_->frame();
   if (envelope_->isVisible() && run_->buffer()) feeder_->frame(run_->layout(), *run_->buffer());
 }
 

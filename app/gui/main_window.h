@@ -32,6 +32,7 @@ namespace cmg::widgets {
 class EnvelopePanel;
 class EventLog;
 class ParameterPanel;
+class PlanTable;
 class PlotTabs;
 class RunsPanel;
 class SequencePanel;
@@ -43,6 +44,9 @@ namespace cmg::app {
 
 class ConnectProgress;
 class EnvelopeFeeder;
+class PlanPreview;
+class RegionView;
+class PathPreview;
 struct LoadedRun;
 class RunController;
 class RunGuard;
@@ -68,6 +72,10 @@ class MainWindow : public QMainWindow {
   widgets::EventLog* eventLog() const { return log_; }
   widgets::EnvelopePanel* envelopePanel() const { return envelope_; }
   StatusPanel* statusPanel() const { return status_; }
+  widgets::PlanTable* planTable() const { return plan_; }
+  PlanPreview* planPreview() const { return preview_; }
+  RegionView* regionView() const { return region_.get(); }
+  PathPreview* pathPreview() const { return path_; }
   widgets::RunsPanel* runsPanel() const { return runs_; }
   /// Adds the recorded run at `dir` to the overlays of the plots (strip charts and XY plots, each
   /// run its own colours); a run of another rig is refused. Returns "" or the error.
@@ -104,7 +112,6 @@ class MainWindow : public QMainWindow {
   void showError(const QString& title, const QString& text);
   void chooseDevice();
   void warnRecordingStopped(const QString& text);
-  void updatePlannedLoop();
 
   RunController* run_;
   widgets::PlotTabs* plots_;
@@ -115,9 +122,13 @@ class MainWindow : public QMainWindow {
   widgets::EventLog* log_;
   widgets::EnvelopePanel* envelope_;
   widgets::RunsPanel* runs_;
+  widgets::PlanTable* plan_;
+  PlanPreview* preview_;  // the planning preview (plan_preview.h)
+  PathPreview* path_;     // picosat planned momentum path (path_preview.h)
   std::vector<std::unique_ptr<LoadedRun>> overlays_;  // each its own colours on the plots
   StatusPanel* status_;
   std::unique_ptr<EnvelopeFeeder> feeder_;
+  std::unique_ptr<RegionView> region_;  // gyrobike stabilisable region (region_view.h)
   std::unique_ptr<RunGuard> guard_;
   ConnectProgress* connecting_;
   QDockWidget* safetyDock_;
@@ -126,6 +137,7 @@ class MainWindow : public QMainWindow {
   QDockWidget* signalDock_;
   QDockWidget* logDock_;
   QDockWidget* runsDock_;
+  QDockWidget* planDock_;
   QComboBox* rigBox_;
   QPushButton* connect_;
   QCheckBox* twin_;

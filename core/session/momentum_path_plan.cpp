@@ -29,6 +29,7 @@ MomentumPathPlan planMomentumPath(const ParameterRegistry& params, const std::st
   bool first = true;
   double nextSample = 0.0;
   const double dt = 1.0 / rateHz;
+  const double away = kAwayFromOrigin * params.value("cmg.h");
   DryRunObserver observer;
   observer.begin = [&](const SignalLayout& layout) {
     const char* names[] = {"Hx",        "Hy", "Hz", "tau_cmd_x", "tau_cmd_y",
@@ -60,7 +61,8 @@ MomentumPathPlan planMomentumPath(const ParameterRegistry& params, const std::st
     for (int i = 0; i < 3; ++i) err += (H[i] - hcmd[i]) * (H[i] - hcmd[i]);
     plan.maxCommandError = std::max(plan.maxCommandError, std::sqrt(err));
     MomentumPathSample sample{t, H, hcmd, s[dist]};
-    const bool closer = sample.margin < plan.closest.margin;
+    const bool closer = sample.margin < plan.closest.margin &&
+                        std::sqrt(H[0] * H[0] + H[1] * H[1] + H[2] * H[2]) >= away;
     if (closer) plan.closest = sample;
     if (t >= nextSample || closer) {
       if (t >= nextSample) nextSample = t + sample_s;
@@ -80,8 +82,9 @@ nlohmann::json toJson(const MomentumPathPlan& plan) {
   nlohmann::json path = nlohmann::json::array();
   for (const auto& s : plan.samples)
     path.push_back({{"t", s.t}, {"H", s.H}, {"H_cmd", s.Hcmd}, {"margin", s.margin}});
+  const bool any = std::isfinite(plan.closest.margin);
   return {{"rig", "picosat"},
-          {"min_margin", plan.closest.margin},
+          {"min_margin", any ? nlohmann::json(plan.closest.margin) : nlohmann::json(nullptr)},
           {"min_margin_t", plan.closest.t},
           {"min_margin_H", plan.closest.H},
           {"max_command_error", plan.maxCommandError},

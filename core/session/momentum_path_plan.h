@@ -9,7 +9,9 @@
 // the cluster, dH_cmd/dt = -tau_cmd - w x H (the torque on the body is tau = -dH/dt - w x H,
 // RIGS.md "Rig 3") — and the margin, the rig's own sing_dist (distance of H to the nearest
 // sampled singular point of the envelope and internal surfaces at envelope.resolution). The
-// closest approach is reported with its time and point. Samples are taken every sample_s of
+// closest approach is the sample of least margin among those with |H| >= kAwayFromOrigin x
+// cmg.h: internal singular surfaces of the pyramid pass through H = 0, so the margin is 0 at
+// rest before and after every slew and says nothing there. Samples are taken every sample_s of
 // simulated time (and at the closest approach); the integral of H_cmd uses every tick.
 //
 // Thread: the caller's. Throws what dryRun() throws, ConfigError for a rig without the signals.
@@ -33,9 +35,14 @@ struct MomentumPathSample {
   double margin = 0.0;           ///< sing_dist, N*m*s
 };
 
+/// |H| / cmg.h below which a sample does not count for the closest approach.
+inline constexpr double kAwayFromOrigin = 0.05;
+
 struct MomentumPathPlan {
   std::vector<MomentumPathSample> samples;
-  MomentumPathSample closest;    ///< the sample of least margin
+  /// The sample of least margin away from the origin (margin = infinity when the path never
+  /// leaves it).
+  MomentumPathSample closest;
   double maxCommandError = 0.0;  ///< max |H - H_cmd| over every tick, N*m*s
   double totalTime = 0.0;        ///< s
   SequenceState state = SequenceState::Idle;

@@ -7,6 +7,7 @@ add_library(cmg_rig_gyrobike STATIC
   gyrobike_controller.cpp
   gyrobike_sim_device.cpp
   gyrobike_rig.cpp
+  stabilisable_region.cpp
 )
 cmglab_layer(cmg_rig_gyrobike PATHS core/rigs/gyrobike)
 target_link_libraries(cmg_rig_gyrobike PUBLIC cmg_rig)

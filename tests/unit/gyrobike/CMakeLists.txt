@@ -16,3 +16,7 @@ endif()
 if(TARGET cmg_rigs)
   cmglab_add_gtest(gyrobike_robustness_test SOURCES gyrobike_robustness_test.cpp LIBS cmg_session)
 endif()
+# The stabilisable region of the planning preview (issue 15 §3) against the full simulation.
+if(TARGET cmg_rigs)
+  cmglab_add_gtest(gyrobike_plan_test SOURCES plan_test.cpp LIBS cmg_session TIMEOUT 600)
+endif()

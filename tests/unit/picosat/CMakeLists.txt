@@ -21,3 +21,7 @@ if(TARGET cmg_rigs)
     SOURCES first_tick_test.cpp
     LIBS cmg_core cmg_rigs)
 endif()
+# The planning preview's momentum path (issue 15 §3) against the headless run and sing_dist.
+if(TARGET cmg_rigs)
+  cmglab_add_gtest(picosat_plan_test SOURCES plan_test.cpp LIBS cmg_session TIMEOUT 600)
+endif()
