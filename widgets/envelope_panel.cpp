@@ -48,7 +48,7 @@ EnvelopePanel::EnvelopePanel(QWidget* parent) : QWidget(parent) {
                   swatch(surfaceColor(SurfaceClass::Hyperbolic), tr("internal, hyperbolic")),
                   swatch(momentumColor(), tr("H (arrow from the origin)")),
                   swatch(trailColor(), tr("H trail (10 s)")),
-                  swatch(QColor(213, 94, 0), tr("planned H path (■ closest approach)"))}
+                  swatch(plannedPathColor(), tr("planned H path (■ closest approach)"))}
           .join(QStringLiteral("&nbsp;&nbsp; ")));
   auto* holder = new QWidget(this);
   stack_ = new QStackedLayout(holder);

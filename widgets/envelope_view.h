@@ -56,6 +56,11 @@ struct MomentumUnit {
 };
 MomentumUnit momentumUnit(double range);
 
+/// Colour of the planned momentum path (magenta: no surface class, H or its trail uses it).
+inline QColor plannedPathColor() {
+  return QColor(190, 0, 190);
+}
+
 struct EnvelopePoint {
   QVector3D h;  ///< N*m*s
   SurfaceClass cls = SurfaceClass::External;

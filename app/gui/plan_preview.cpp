@@ -187,7 +187,8 @@ void PlanPreview::updateBaseSpace() {
     loops << QPointF(0, 0);
     for (const auto& l : plan_->loops) {
       loops << QPointF(l.a, 0) << QPointF(l.a, l.b) << QPointF(0, l.b) << QPointF(0, 0);
-      at << QPointF(l.a, l.b);
+      // Staggered down the rectangles' common top edge: small late loops would overprint.
+      at << QPointF(l.a, l.b * (1.0 - 0.09 * (l.loop - 1)));
       texts << tr("%1: η → %2").arg(l.loop).arg(l.etaEnd, 0, 'f', 3);
     }
   }
