@@ -249,8 +249,7 @@ void MainWindow::applyDefaultLayout() {
   const QList<QPair<QDockWidget*, Qt::DockWidgetArea>> places = {
       {safetyDock_, Qt::RightDockWidgetArea}, {sequenceDock_, Qt::RightDockWidgetArea},
       {paramDock_, Qt::LeftDockWidgetArea},   {signalDock_, Qt::LeftDockWidgetArea},
-      {logDock_, Qt::BottomDockWidgetArea},   {runsDock_, Qt::BottomDockWidgetArea},
-      {planDock_, Qt::BottomDockWidgetArea}};
+      {logDock_, Qt::BottomDockWidgetArea},   {runsDock_, Qt::BottomDockWidgetArea}};
   for (const auto& [dock, area] : places) {
     dock->setFloating(false);
     addDockWidget(area, dock, Qt::Vertical);
@@ -259,7 +258,13 @@ void MainWindow::applyDefaultLayout() {
   tabifyDockWidget(paramDock_, signalDock_);
   paramDock_->raise();
   tabifyDockWidget(logDock_, runsDock_);
-  tabifyDockWidget(runsDock_, planDock_);
+  // The plan goes straight into the log's tab group (taken out of the area first): re-added as a
+  // third stacked bottom dock it kept a tab bar of its own after a reset, 26 px more than a
+  // 1280×720 or 1366×768 screen has room for (gui_window_fits_a_*_screen_and_resets_its_layout).
+  planDock_->setFloating(false);
+  removeDockWidget(planDock_);
+  tabifyDockWidget(logDock_, planDock_);
+  planDock_->show();
   logDock_->raise();
   const DockSizes d = defaultDockSizes(size());
   resizeDocks({safetyDock_, sequenceDock_, paramDock_}, {d.rightWidth, d.rightWidth, d.leftWidth},
