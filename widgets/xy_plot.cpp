@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "widgets/xy_plot.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include <qwt_legend.h>
@@ -107,12 +108,20 @@ void XyPlot::setAnnotations(const QVector<QPointF>& at, const QStringList& texts
   annotationMarkers_.clear();
   annotationPoints_ = at;
   annotationTexts_ = texts;
+  // Each label below its point, on the side that faces the middle of the points' x extent, so
+  // that none runs off the plot's left or right edge (the autoscale ends at the outer points).
+  double lo = 0.0, hi = 0.0;
+  for (int i = 0; i < at.size(); ++i) {
+    lo = i == 0 ? at[i].x() : std::min(lo, at[i].x());
+    hi = i == 0 ? at[i].x() : std::max(hi, at[i].x());
+  }
   for (int i = 0; i < at.size() && i < texts.size(); ++i) {
     auto* m = new QwtPlotMarker;
     QwtText text(texts[i]);
     text.setColor(QColor(213, 94, 0));  // the plan's colour
     m->setLabel(text);
-    m->setLabelAlignment(Qt::AlignLeft | Qt::AlignTop);
+    m->setLabelAlignment((at[i].x() < 0.5 * (lo + hi) ? Qt::AlignRight : Qt::AlignLeft) |
+                         Qt::AlignBottom);
     m->setValue(at[i]);
     m->attach(this);
     annotationMarkers_.push_back(m);
