@@ -17,6 +17,8 @@ add_library(cmg_gui STATIC
   path_preview.cpp
   plot_presets.cpp
   envelope_feeder.cpp
+  ident_target.cpp
+  ident_controller.cpp
   run_library.cpp
   status_panel.cpp
   main_window.cpp

@@ -25,6 +25,7 @@
 #include "app/gui/path_preview.h"
 #include "app/gui/plan_preview.h"
 #include "app/gui/region_view.h"
+#include "app/gui/ident_controller.h"
 #include "app/gui/rig_views.h"
 #include "app/gui/run_controller.h"
 #include "app/gui/run_guard.h"
@@ -38,6 +39,7 @@
 #include "widgets/device_dialog.h"
 #include "widgets/envelope_panel.h"
 #include "widgets/event_log.h"
+#include "widgets/ident_panel.h"
 #include "widgets/parameter_panel.h"
 #include "widgets/plan_table.h"
 #include "widgets/plot_tabs.h"
@@ -84,6 +86,13 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   runsDock_ = addDock(tr("Runs"), "runsDock", runs_, Qt::BottomDockWidgetArea);
   planDock_ = addDock(tr("Plan"), "planDock", plan_, Qt::BottomDockWidgetArea);
   envelope_->hide();  // shown as a plot tab for the picosat rig (openRig)
+  ident_ = new widgets::IdentPanel(this);
+  ident_->hide();  // a plot tab for rigs with a step test (openRig)
+  identControl_ =
+      new IdentController(run_, params_, ident_,
+                          {[this](const QString& path) { return openSequence(path); },
+                           [this] { startRun(); }, [this] { return runs_->selectedDir(); }},
+                          this);
 
   // Toolbar: rig selector and device connection.
   QToolBar* bar = addToolBar(tr("Rig"));
@@ -369,6 +378,7 @@ QString MainWindow::openRig(const QString& rig, const QString& device) {
     plots_->addPanelTab(PlotTitles::tr(kEnvelopeTab), envelope_, 1);
     feeder_->update(*run_->parameters(), true);
   }
+  if (identControl_->target()) plots_->addPanelTab(PlotTitles::tr(kIdentTab), ident_);
   error = run_->connectDevice(device);
   // Open the paper's maneuver ready to start (a lab user should not need the docs for it); what
   // the user tuned for this rig earlier in the session stays.

@@ -31,6 +31,7 @@ class QPushButton;
 namespace cmg::widgets {
 class EnvelopePanel;
 class EventLog;
+class IdentPanel;
 class ParameterPanel;
 class PlanTable;
 class PlotTabs;
@@ -47,6 +48,7 @@ class EnvelopeFeeder;
 class PlanPreview;
 class RegionView;
 class PathPreview;
+class IdentController;
 struct LoadedRun;
 class RunController;
 class RunGuard;
@@ -77,6 +79,9 @@ class MainWindow : public QMainWindow {
   RegionView* regionView() const { return region_.get(); }
   PathPreview* pathPreview() const { return path_; }
   widgets::RunsPanel* runsPanel() const { return runs_; }
+  /// The "Identify & tune" tab (rigs with a step test) and its logic.
+  widgets::IdentPanel* identPanel() const { return ident_; }
+  IdentController* identController() const { return identControl_; }
   /// Adds the recorded run at `dir` to the overlays of the plots (strip charts and XY plots, each
   /// run its own colours); a run of another rig is refused. Returns "" or the error.
   QString overlayRun(const QString& dir);
@@ -125,6 +130,8 @@ class MainWindow : public QMainWindow {
   widgets::PlanTable* plan_;
   PlanPreview* preview_;  // the planning preview (plan_preview.h)
   PathPreview* path_;     // picosat planned momentum path (path_preview.h)
+  widgets::IdentPanel* ident_;
+  IdentController* identControl_;
   std::vector<std::unique_ptr<LoadedRun>> overlays_;  // each its own colours on the plots
   StatusPanel* status_;
   std::unique_ptr<EnvelopeFeeder> feeder_;
