@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "widgets/xy_plot.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include <qwt_legend.h>
@@ -75,6 +76,57 @@ void XyPlot::setReference(const QPolygonF& path, const QString& label) {
   refCurve_->setTitle(label);
   refCurve_->setVisible(!path.isEmpty());
   refCurve_->setItemAttribute(QwtPlotItem::Legend, !path.isEmpty());
+}
+
+void XyPlot::setGuides(const QVector<Guide>& guides) {
+  if (guides == guides_) return;
+  for (QwtPlotCurve* c : guideCurves_) {
+    c->detach();
+    delete c;
+  }
+  guideCurves_.clear();
+  guides_ = guides;
+  static const Qt::PenStyle dashes[] = {Qt::DotLine, Qt::DashDotLine, Qt::DashDotDotLine};
+  for (int i = 0; i < guides.size(); ++i) {
+    auto* c = new QwtPlotCurve(guides[i].label);
+    // Colours after the plan's; below the trail so that the live point stays readable.
+    c->setPen(QPen(curveColor(5 + i), 2, dashes[i % 3]));
+    c->setSamples(guides[i].path);
+    c->setZ(trail_->z() - 2);
+    c->attach(this);
+    guideCurves_.push_back(c);
+  }
+  dirty_ = true;
+}
+
+void XyPlot::setAnnotations(const QVector<QPointF>& at, const QStringList& texts) {
+  if (at == annotationPoints_ && texts == annotationTexts_) return;
+  for (QwtPlotMarker* m : annotationMarkers_) {
+    m->detach();
+    delete m;
+  }
+  annotationMarkers_.clear();
+  annotationPoints_ = at;
+  annotationTexts_ = texts;
+  // Each label below its point, on the side that faces the middle of the points' x extent, so
+  // that none runs off the plot's left or right edge (the autoscale ends at the outer points).
+  double lo = 0.0, hi = 0.0;
+  for (int i = 0; i < at.size(); ++i) {
+    lo = i == 0 ? at[i].x() : std::min(lo, at[i].x());
+    hi = i == 0 ? at[i].x() : std::max(hi, at[i].x());
+  }
+  for (int i = 0; i < at.size() && i < texts.size(); ++i) {
+    auto* m = new QwtPlotMarker;
+    QwtText text(texts[i]);
+    text.setColor(QColor(213, 94, 0));  // the plan's colour
+    m->setLabel(text);
+    m->setLabelAlignment((at[i].x() < 0.5 * (lo + hi) ? Qt::AlignRight : Qt::AlignLeft) |
+                         Qt::AlignBottom);
+    m->setValue(at[i]);
+    m->attach(this);
+    annotationMarkers_.push_back(m);
+  }
+  dirty_ = true;
 }
 
 void XyPlot::setFixedRanges(double x0, double x1, double y0, double y1) {

@@ -33,6 +33,7 @@ class EnvelopePanel;
 class EventLog;
 class IdentPanel;
 class ParameterPanel;
+class PlanTable;
 class PlotTabs;
 class RunsPanel;
 class SequencePanel;
@@ -44,6 +45,9 @@ namespace cmg::app {
 
 class ConnectProgress;
 class EnvelopeFeeder;
+class PlanPreview;
+class RegionView;
+class PathPreview;
 class IdentController;
 struct LoadedRun;
 class RunController;
@@ -70,6 +74,10 @@ class MainWindow : public QMainWindow {
   widgets::EventLog* eventLog() const { return log_; }
   widgets::EnvelopePanel* envelopePanel() const { return envelope_; }
   StatusPanel* statusPanel() const { return status_; }
+  widgets::PlanTable* planTable() const { return plan_; }
+  PlanPreview* planPreview() const { return preview_; }
+  RegionView* regionView() const { return region_.get(); }
+  PathPreview* pathPreview() const { return path_; }
   widgets::RunsPanel* runsPanel() const { return runs_; }
   /// The "Identify & tune" tab (rigs with a step test) and its logic.
   widgets::IdentPanel* identPanel() const { return ident_; }
@@ -109,7 +117,6 @@ class MainWindow : public QMainWindow {
   void showError(const QString& title, const QString& text);
   void chooseDevice();
   void warnRecordingStopped(const QString& text);
-  void updatePlannedLoop();
 
   RunController* run_;
   widgets::PlotTabs* plots_;
@@ -120,11 +127,15 @@ class MainWindow : public QMainWindow {
   widgets::EventLog* log_;
   widgets::EnvelopePanel* envelope_;
   widgets::RunsPanel* runs_;
+  widgets::PlanTable* plan_;
+  PlanPreview* preview_;  // the planning preview (plan_preview.h)
+  PathPreview* path_;     // picosat planned momentum path (path_preview.h)
   widgets::IdentPanel* ident_;
   IdentController* identControl_;
   std::vector<std::unique_ptr<LoadedRun>> overlays_;  // each its own colours on the plots
   StatusPanel* status_;
   std::unique_ptr<EnvelopeFeeder> feeder_;
+  std::unique_ptr<RegionView> region_;  // gyrobike stabilisable region (region_view.h)
   std::unique_ptr<RunGuard> guard_;
   ConnectProgress* connecting_;
   QDockWidget* safetyDock_;
@@ -133,6 +144,7 @@ class MainWindow : public QMainWindow {
   QDockWidget* signalDock_;
   QDockWidget* logDock_;
   QDockWidget* runsDock_;
+  QDockWidget* planDock_;
   QComboBox* rigBox_;
   QPushButton* connect_;
   QCheckBox* twin_;
