@@ -22,10 +22,10 @@
 
 #include "app/gui/connect_progress.h"
 #include "app/gui/envelope_feeder.h"
+#include "app/gui/ident_controller.h"
 #include "app/gui/path_preview.h"
 #include "app/gui/plan_preview.h"
 #include "app/gui/region_view.h"
-#include "app/gui/ident_controller.h"
 #include "app/gui/rig_views.h"
 #include "app/gui/run_controller.h"
 #include "app/gui/run_guard.h"

@@ -36,6 +36,18 @@ inline std::string env(const char* name) {
   return v ? v : "";
 }
 
+/// In a forked child: adds `extraEnv` ("K=V") to the environment and execs `args` (argv[0] a
+/// path); exit 127 when exec fails. Never returns.
+[[noreturn]] inline void execInChild(const std::vector<std::string>& args,
+                                     const std::vector<std::string>& extraEnv) {
+  for (const auto& kv : extraEnv) ::putenv(const_cast<char*>(kv.c_str()));
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  ::execv(argv[0], argv.data());
+  ::_exit(127);
+}
+
 struct Child {
   pid_t pid = -1;
   int out = -1;  ///< read end of its stdout when piped, else -1
@@ -59,12 +71,7 @@ inline Child spawn(const std::vector<std::string>& args, const std::string& logF
       if (::setgid(static_cast<gid_t>(uid)) != 0 || ::setuid(static_cast<uid_t>(uid)) != 0)
         ::_exit(126);
     }
-    for (const auto& kv : extraEnv) ::putenv(const_cast<char*>(kv.c_str()));
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
+    execInChild(args, extraEnv);
   }
   if (pipeStdout) ::close(fds[1]);
   return {pid, pipeStdout ? fds[0] : -1};
@@ -135,12 +142,7 @@ inline ChildResult runChild(const std::vector<std::string>& args,
   if (pid == 0) {
     if (!std::freopen(outPath.c_str(), "w", stdout) || !std::freopen(errPath.c_str(), "w", stderr))
       ::_exit(126);
-    for (const auto& kv : extraEnv) ::putenv(const_cast<char*>(kv.c_str()));
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
+    execInChild(args, extraEnv);
   }
   ChildResult r;
   if (pid > 0) {
