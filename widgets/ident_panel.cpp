@@ -557,13 +557,15 @@ void IdentPanel::showLoopMetrics(const LoopMetricsColumn& twin, const LoopMetric
       notes << QStringLiteral("%1: %2").arg(cols[r]->label, cols[r]->note);
   }
   for (int c = 0; c < 4; ++c) {
-    QTableWidgetItem* item = cell(QStringLiteral("—"));
+    QTableWidgetItem* item = nullptr;
     if (twin.metrics && device.metrics) {
       // As the seed: simulation minus hardware.
       const double d = values(*twin.metrics)[static_cast<std::size_t>(c)] -
                        values(*device.metrics)[static_cast<std::size_t>(c)];
       item = cell(num(c < 2 ? d * kDeg : d, 3));
       item->setData(Qt::UserRole, d);
+    } else {
+      item = cell(QStringLiteral("—"));  // one item either way: the table owns what it is given
     }
     metricsTable_->setItem(2, c, item);
   }
