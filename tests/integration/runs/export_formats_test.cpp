@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/integration/runs/cli.h"
+#include "tests/support/sanitizer.h"
 
 namespace cmg::testing {
 namespace {
@@ -59,6 +60,15 @@ TEST(runs_Export, OnlyAMatExportLoadsLibmatioAndHdf5) {
   ASSERT_FALSE(recordEcpRun(runs, 0.1).empty());
   // ld.so names every library it loads (also by dlopen) with LD_DEBUG=libs.
   ScopedEnv debug("LD_DEBUG", "libs");
+  // Under ASan, LeakSanitizer's exit-time tracer crashed now and then in these LD_DEBUG children
+  // ("Tracer caught signal 11" in 2 of 4 runs of this test; 22 direct runs of the same commands
+  // did not): a failure of the sanitizer runtime, not a finding. These children skip the leak
+  // check; the same commands are leak-checked in the other export tests.
+  const char* asanOptions = std::getenv("ASAN_OPTIONS");
+  const bool hadAsanOptions = asanOptions != nullptr;
+  const std::string savedAsanOptions = hadAsanOptions ? asanOptions : "";
+  if (cmg::test::kAddressSanitizer)
+    ::setenv("ASAN_OPTIONS", (savedAsanOptions + ":detect_leaks=0").c_str(), 1);
   const auto loads = [](const CliResult& r, const char* lib) {
     return r.err.find(lib) != std::string::npos;
   };
@@ -80,6 +90,12 @@ TEST(runs_Export, OnlyAMatExportLoadsLibmatioAndHdf5) {
   EXPECT_TRUE(loads(r, "libcmglab_mat.so")) << "the MAT module was not loaded";
   EXPECT_TRUE(loads(r, "libmatio")) << "the MAT export did not load libmatio";
   EXPECT_TRUE(loads(r, "libhdf5")) << "the MAT v7.3 export did not load HDF5";
+  if (cmg::test::kAddressSanitizer) {
+    if (hadAsanOptions)
+      ::setenv("ASAN_OPTIONS", savedAsanOptions.c_str(), 1);
+    else
+      ::unsetenv("ASAN_OPTIONS");
+  }
   fs::remove_all(runs);
 }
 
